@@ -1,0 +1,34 @@
+"""shiplanding_env: a quadrotor landing on a heaving vessel at a wave peak (Gymnasium)."""
+
+from gymnasium.envs.registration import register, registry
+
+from shiplanding_env.landing import SuccessThresholds, landing_report
+from shiplanding_env.params import GRAVITY, QuadrotorParams
+from shiplanding_env.scenario import Scenario, sample_paper_scenario
+from shiplanding_env.sea import DeckMotion, MonochromaticWave, Vessel
+
+__all__ = [
+    "GRAVITY", "DeckMotion", "MonochromaticWave", "QuadrotorParams", "Scenario",
+    "SuccessThresholds", "Vessel", "landing_report", "sample_paper_scenario",
+    "ShipLandingEnv", "MAX_EPISODE_STEPS",
+]
+__version__ = "0.1.0"
+
+MAX_EPISODE_STEPS = 300
+"""Time limit of ShipLanding-v0: 300 control periods of 0.1 s = 30 s."""
+
+if "ShipLanding-v0" not in registry:
+    register(
+        id="ShipLanding-v0",
+        entry_point="shiplanding_env.env:ShipLandingEnv",
+        max_episode_steps=MAX_EPISODE_STEPS,
+    )
+
+
+def __getattr__(name):
+    # The environment pulls in numba; import it only when asked for.
+    if name == "ShipLandingEnv":
+        from shiplanding_env.env import ShipLandingEnv
+
+        return ShipLandingEnv
+    raise AttributeError(f"module 'shiplanding_env' has no attribute {name!r}")

@@ -1,0 +1,204 @@
+"""Compiled simulator step: rotor saturation, RK4 substeps, touchdown location, observation.
+
+The physics is :func:`shiplanding_env.dynamics.state_derivative` compiled by numba;
+this module only adds the integrator (classical RK4 with ``substeps`` steps per control
+period), the contact event and the observation. The sea is passed as a flat float64
+array (layout ``SEA_*`` below) so the compiled code needs no Python objects.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from shiplanding_env.dynamics import STATE_SIZE, state_derivative
+from shiplanding_env.params import QuadrotorParams
+from shiplanding_env.scenario import Scenario
+
+_derivative = numba.njit(cache=True, inline="always")(state_derivative)
+
+# Layout of the sea/vessel array handed to the compiled code.
+(SEA_KX, SEA_KY, SEA_AMPLITUDE, SEA_OMEGA, SEA_PHASE, SEA_VESSEL_X0, SEA_VESSEL_Y0,
+ SEA_VESSEL_VX, SEA_VESSEL_VY, SEA_DECK_OFFSET, SEA_DECK_RADIUS, SEA_GEAR_HEIGHT,
+ SEA_RATE, SEA_PERIOD, SEA_SIZE) = range(15)
+
+CONTACT_NONE, CONTACT_DECK, CONTACT_WATER, INVALID_ACTION = 0, 1, 2, -1
+LIMIT_NONE, LIMIT_ARENA, LIMIT_SPEED, LIMIT_TILT, LIMIT_SPIN = 0, 1, 2, 3, 4
+LIMIT_REASONS = {LIMIT_ARENA: "arena", LIMIT_SPEED: "speed", LIMIT_TILT: "tilt", LIMIT_SPIN: "spin"}
+
+OBS_SIZE = 17
+
+
+def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
+    """Pack the scenario's sea and vessel into the flat array the compiled step reads."""
+    sea = np.zeros(SEA_SIZE)
+    sea[SEA_KX], sea[SEA_KY] = scenario.wave_vector
+    sea[SEA_AMPLITUDE] = scenario.amplitude
+    sea[SEA_OMEGA] = scenario.wave.angular_frequency
+    sea[SEA_PHASE] = scenario.phase
+    sea[SEA_VESSEL_X0], sea[SEA_VESSEL_Y0] = scenario.vessel_position
+    sea[SEA_VESSEL_VX], sea[SEA_VESSEL_VY] = scenario.vessel_velocity
+    sea[SEA_DECK_OFFSET] = scenario.deck_offset
+    sea[SEA_DECK_RADIUS] = scenario.deck_radius
+    sea[SEA_GEAR_HEIGHT] = params.gear_height
+    sea[SEA_RATE] = scenario.deck.rate
+    sea[SEA_PERIOD] = scenario.deck.encounter_period
+    return sea
+
+
+@numba.njit(cache=True)
+def _rk4(x, u, c, h, out):
+    k1 = _derivative(x, u, c)
+    tmp = np.empty(STATE_SIZE)
+    for i in range(STATE_SIZE):
+        tmp[i] = x[i] + 0.5 * h * k1[i]
+    k2 = _derivative(tmp, u, c)
+    for i in range(STATE_SIZE):
+        tmp[i] = x[i] + 0.5 * h * k2[i]
+    k3 = _derivative(tmp, u, c)
+    for i in range(STATE_SIZE):
+        tmp[i] = x[i] + h * k3[i]
+    k4 = _derivative(tmp, u, c)
+    for i in range(STATE_SIZE):
+        out[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@numba.njit(cache=True)
+def _contact_gap(x, t, sea):
+    """Height of the landing gear above the surface under it, and which surface that is."""
+    gear = sea[SEA_GEAR_HEIGHT]
+    s_phi, c_phi = math.sin(x[6]), math.cos(x[6])
+    s_the, c_the = math.sin(x[7]), math.cos(x[7])
+    s_psi, c_psi = math.sin(x[8]), math.cos(x[8])
+    gx = x[0] - gear * (c_psi * s_the * c_phi + s_psi * s_phi)
+    gy = x[1] - gear * (s_psi * s_the * c_phi - c_psi * s_phi)
+    gz = x[2] - gear * c_the * c_phi
+    vessel_x = sea[SEA_VESSEL_X0] + sea[SEA_VESSEL_VX] * t
+    vessel_y = sea[SEA_VESSEL_Y0] + sea[SEA_VESSEL_VY] * t
+    kx, ky, omega = sea[SEA_KX], sea[SEA_KY], sea[SEA_OMEGA]
+    if math.hypot(gx - vessel_x, gy - vessel_y) <= sea[SEA_DECK_RADIUS]:
+        surface = sea[SEA_DECK_OFFSET] + sea[SEA_AMPLITUDE] * math.cos(
+            kx * vessel_x + ky * vessel_y - omega * t + sea[SEA_PHASE])
+        return gz - surface, CONTACT_DECK
+    surface = sea[SEA_AMPLITUDE] * math.cos(kx * gx + ky * gy - omega * t + sea[SEA_PHASE])
+    return gz - surface, CONTACT_WATER
+
+
+@numba.njit(cache=True)
+def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied):
+    """Map the requested input to squared rotor speeds, clip them, map back (eq. (3))."""
+    ws = np.empty(4)
+    for i in range(4):
+        w = 0.0
+        for j in range(4):
+            w += mix_inv[i, j] * action[j]
+        ws[i] = min(max(w, w_lo), w_hi)
+    for i in range(4):
+        a = 0.0
+        for j in range(4):
+            a += mix[i, j] * ws[j]
+        applied[i] = a
+
+
+@numba.njit(cache=True)
+def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h):
+    """Integrate one control period in place.
+
+    Returns ``(contact, t_end)``: ``contact`` is CONTACT_NONE, CONTACT_DECK or
+    CONTACT_WATER (then ``x`` and ``t_end`` are the state and time of first contact,
+    located to ~1e-12 s inside the substep), or INVALID_ACTION if the action is not finite.
+    """
+    for i in range(4):
+        if not math.isfinite(action[i]):
+            return INVALID_ACTION, t
+    saturate_input(action, mix, mix_inv, w_lo, w_hi, applied)
+    x_next = np.empty(STATE_SIZE)
+    for step in range(substeps):
+        t0 = t + step * h
+        _rk4(x, applied, c, h, x_next)
+        gap, surface = _contact_gap(x_next, t0 + h, sea)
+        if gap <= 0.0:
+            tau = _locate_contact(x, t0, applied, c, h, sea, gap)
+            _rk4(x, applied, c, tau, x_next)
+            _, surface = _contact_gap(x_next, t0 + tau, sea)
+            x[:] = x_next
+            return surface, t0 + tau
+        x[:] = x_next
+    return CONTACT_NONE, t + substeps * h
+
+
+@numba.njit(cache=True)
+def _locate_contact(x, t0, u, c, h, sea, gap_end):
+    """Smallest ``tau`` in (0, h] with zero gear gap (Illinois regula falsi on an RK4 step)."""
+    x_try = np.empty(STATE_SIZE)
+    a, b = 0.0, h
+    ga, _ = _contact_gap(x, t0, sea)
+    gb = gap_end
+    if ga <= 0.0:
+        return 0.0
+    side = 0
+    for _ in range(100):
+        tau = b - gb * (b - a) / (gb - ga)
+        if not (a < tau < b):
+            tau = 0.5 * (a + b)
+        _rk4(x, u, c, tau, x_try)
+        g, _ = _contact_gap(x_try, t0 + tau, sea)
+        if g > 0.0:
+            a, ga = tau, g
+            if side == -1:
+                gb *= 0.5
+            side = -1
+        else:
+            b, gb = tau, g
+            if side == 1:
+                ga *= 0.5
+            side = 1
+        if abs(g) < 1e-13 or b - a < 1e-13:
+            return tau
+    return b
+
+
+@numba.njit(cache=True)
+def observe(x, t, sea, low, high, limits, obs):
+    """Fill the float32 observation; return ``(limit, potential)``.
+
+    ``limit`` says which limit (if any) the state is outside; ``potential`` is the
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt)``.
+
+    ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
+    max body rate). The observation is clipped to ``[low, high]``.
+    """
+    vessel_x = sea[SEA_VESSEL_X0] + sea[SEA_VESSEL_VX] * t
+    vessel_y = sea[SEA_VESSEL_Y0] + sea[SEA_VESSEL_VY] * t
+    theta = (sea[SEA_KX] * sea[SEA_VESSEL_X0] + sea[SEA_KY] * sea[SEA_VESSEL_Y0]
+             + sea[SEA_PHASE] + sea[SEA_RATE] * t)
+    amplitude, rate = sea[SEA_AMPLITUDE], sea[SEA_RATE]
+    heave = amplitude * math.cos(theta)
+    heave_rate = -amplitude * rate * math.sin(theta)
+    sign = 1.0 if rate > 0.0 else -1.0
+    two_pi = 2.0 * math.pi
+    to_peak = (((-sign * theta) % two_pi) + two_pi) % two_pi / abs(rate)
+    yaw = (x[8] + math.pi) % two_pi - math.pi
+    values = (
+        x[0] - vessel_x, x[1] - vessel_y, x[2] - (sea[SEA_DECK_OFFSET] + heave),
+        x[3] - sea[SEA_VESSEL_VX], x[4] - sea[SEA_VESSEL_VY], x[5] - heave_rate,
+        x[6], x[7], yaw, x[9], x[10], x[11],
+        heave, heave_rate, to_peak, sea[SEA_PERIOD], amplitude,
+    )
+    for i in range(OBS_SIZE):
+        obs[i] = min(max(values[i], low[i]), high[i])
+    limit = LIMIT_NONE
+    if math.hypot(values[0], values[1]) > limits[0] or x[2] > limits[1]:
+        limit = LIMIT_ARENA
+    elif math.sqrt(x[3] ** 2 + x[4] ** 2 + x[5] ** 2) > limits[2]:
+        limit = LIMIT_SPEED
+    elif max(abs(x[6]), abs(x[7])) > limits[3]:
+        limit = LIMIT_TILT
+    elif max(abs(x[9]), abs(x[10]), abs(x[11])) > limits[4]:
+        limit = LIMIT_SPIN
+    tilt = math.acos(min(1.0, max(-1.0, math.cos(x[6]) * math.cos(x[7]))))
+    potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
+                  + 0.5 * tilt)
+    return limit, potential

@@ -1,0 +1,271 @@
+"""Gymnasium API, touchdown event and metrics, determinism, rendering."""
+
+import math
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from conftest import HOVER, level_scenario, make_raw_env
+from scipy.optimize import brentq
+
+import shiplanding_env
+from shiplanding_env import QuadrotorParams, Scenario
+from shiplanding_env.env import OBSERVATION_NAMES
+
+
+def _check_env_warnings(env):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=False)
+        sb3_check_env(env, warn=True)
+    return [str(w.message) for w in caught]
+
+
+def test_check_env_passes_and_only_flags_the_physical_action_units():
+    """Both checkers pass; their one remark is that actions are in N and N m, by design."""
+    messages = _check_env_warnings(gym.make("ShipLanding-v0").unwrapped)
+    assert messages and all("symmetric and normalized" in m.lower() for m in messages), messages
+
+
+def test_check_env_passes_without_warnings_with_normalized_actions():
+    env = gym.make("ShipLanding-v0", normalize_actions=True).unwrapped
+    assert _check_env_warnings(env) == []
+
+
+def test_normalized_actions_map_onto_the_physical_box():
+    env = make_raw_env(normalize_actions=True)
+    env.reset(options={"scenario": level_scenario()})
+    hover = 2 * HOVER[0] / env.quadrotor.input_box()[1][0] - 1
+    _, _, _, _, info = env.step(np.array([hover, 0.0, 0.0, 0.0], dtype=np.float32))
+    np.testing.assert_allclose(info["applied_action"], HOVER, atol=1e-5)
+
+
+def test_registered_with_time_limit(env):
+    assert env.spec.id == "ShipLanding-v0"
+    assert env.spec.max_episode_steps == shiplanding_env.MAX_EPISODE_STEPS == 300
+    assert env.observation_space.dtype == np.float32 and env.observation_space.shape == (17,)
+    assert env.action_space.shape == (4,) and len(OBSERVATION_NAMES) == 17
+    assert set(env.metadata["render_modes"]) == {"human", "rgb_array"}
+
+
+def test_make_without_import_uses_module_prefix():
+    code = ("import gymnasium as g; e = g.make('shiplanding_env:ShipLanding-v0'); "
+            "o, _ = e.reset(seed=1); print(o.shape)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "(17,)"
+
+
+def test_time_limit_truncates(env):
+    env.reset(options={"scenario": level_scenario(quad_position=(0.0, 0.0, 10.0))})
+    for k in range(300):
+        _, _, terminated, truncated, _ = env.step(HOVER)
+        assert not terminated
+        assert truncated == (k == 299)
+
+
+def test_observation_layout_matches_state():
+    env = make_raw_env()
+    s = level_scenario(quad_position=(1.0, -2.0, 3.0), quad_velocity=(0.2, 0.1, -0.3),
+                       quad_attitude=(0.1, -0.05, 4.0))
+    obs, _ = env.reset(options={"scenario": s})
+    deck = s.deck
+    expected = [1.0, -2.0, 3.0 - deck.height(0), 0.2 - 0.5, 0.1, -0.3 - deck.heave_rate(0),
+                0.1, -0.05, 4.0 - 2 * math.pi, 0, 0, 0, deck.heave(0), deck.heave_rate(0),
+                deck.time_to_next_peak(0), deck.encounter_period, 0.5]
+    np.testing.assert_allclose(obs, expected, atol=1e-6)
+    assert obs.dtype == np.float32 and env.observation_space.contains(obs)
+
+
+def _descent_case(offset_x=0.3, thrust=7.0):
+    """Level quad above the pad moving with the vessel, constant thrust, no drag."""
+    params = QuadrotorParams(linear_drag=(0.0, 0.0, 0.0))
+    scenario = Scenario(phase=1.0, quad_position=(offset_x, 0.0, 2.0), quad_velocity=(0.5, 0.0, 0.0))
+    return params, scenario, thrust
+
+
+def test_touchdown_metrics_equal_hand_computed_values():
+    params, scenario, thrust = _descent_case()
+    env = make_raw_env(quadrotor=params)
+    env.reset(options={"scenario": scenario})
+    info, steps = {}, 0
+    while "landing" not in info:
+        _, _, terminated, _, info = env.step(np.array([thrust, 0.0, 0.0, 0.0]))
+        steps += 1
+        assert steps < 100
+    assert terminated and info["termination_reason"] == "touchdown"
+
+    # Hand computation: z(t) = 2 + a t^2 / 2, deck(t) = A cos(theta0 + rate t), gear 0.1 m.
+    a = thrust - 9.81
+    omega = math.sqrt(9.81 * math.sqrt(2))
+    rate = 0.5 - omega  # k . v - omega
+    theta0 = 1.0  # k . p_vessel(0) + phase
+    gap = lambda t: 2 + 0.5 * a * t * t - 0.1 - 0.5 * math.cos(theta0 + rate * t)  # noqa: E731
+    grid = np.arange(0, 10, 1e-3)
+    first = np.argmax([gap(t) <= 0 for t in grid])
+    t_c = brentq(gap, grid[first - 1], grid[first], xtol=1e-14)
+    peaks = [(2 * math.pi * n - theta0) / rate for n in range(-10, 10)]
+    t_peak = min(peaks, key=lambda tp: abs(tp - t_c))
+    landing = info["landing"]
+    assert landing["time"] == pytest.approx(t_c, abs=1e-9)
+    assert env.time == pytest.approx(t_c, abs=1e-9)
+    assert landing["peak_time_error"] == pytest.approx(t_c - t_peak, abs=1e-9)
+    assert landing["peak_height_error"] == pytest.approx(0.5 - 0.5 * math.cos(theta0 + rate * t_c), abs=1e-9)
+    v_deck = -0.5 * rate * math.sin(theta0 + rate * t_c)
+    assert landing["impact_velocity"] == pytest.approx(a * t_c - v_deck, abs=1e-8)
+    assert landing["offset"] == pytest.approx(0.3, abs=1e-9)
+    assert landing["horizontal_speed"] == pytest.approx(0.0, abs=1e-12)
+    assert landing["tilt"] == pytest.approx(0.0, abs=1e-12)
+    assert landing["on_pad"] is True
+    assert landing["success"] is (abs(landing["impact_velocity"]) <= 1.0)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(HOVER)
+
+
+def test_touchdown_off_pad_and_in_water():
+    params, scenario, thrust = _descent_case(offset_x=1.0)
+    env = make_raw_env(quadrotor=params)
+    env.reset(options={"scenario": scenario})
+    info = {}
+    while not info.get("termination_reason"):
+        _, reward, _, _, info = env.step(np.array([thrust, 0.0, 0.0, 0.0]))
+    assert info["termination_reason"] == "touchdown"
+    assert info["landing"]["on_pad"] is False and info["landing"]["success"] is False
+    assert reward < -5
+
+    params, scenario, thrust = _descent_case(offset_x=3.0)
+    env.reset(options={"scenario": scenario})
+    info = {}
+    while not info.get("termination_reason"):
+        _, _, _, _, info = env.step(np.array([thrust, 0.0, 0.0, 0.0]))
+    assert info["termination_reason"] == "water" and "landing" not in info
+
+
+def test_flight_envelope_terminates_with_reason():
+    env = make_raw_env()
+    env.reset(options={"scenario": level_scenario()})
+    info = {}
+    for _ in range(20):
+        _, _, terminated, _, info = env.step(np.array([9.81, 1.0, 0.0, 0.0]))
+        if terminated:
+            break
+    assert terminated and info["termination_reason"] in ("tilt", "spin")
+
+
+def _rollout(seed, steps=60):
+    env = gym.make("ShipLanding-v0")
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    trajectory = [obs]
+    for _ in range(steps):
+        action = HOVER + 0.02 * env.action_space.sample()
+        obs, reward, terminated, truncated, _ = env.step(action)
+        trajectory.append(np.append(obs, reward))
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return trajectory
+
+
+def test_same_seed_same_trajectory():
+    a, b, c = _rollout(7), _rollout(7), _rollout(8)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+def test_reset_samples_documented_distribution():
+    env = make_raw_env()
+    for seed in range(30):
+        env.reset(seed=seed)
+        s = env.scenario
+        assert math.sqrt(2) * 0.8 <= math.hypot(*s.wave_vector) <= math.sqrt(2) * 1.2
+        assert 0.4 <= s.amplitude <= 0.6 and 0.3 <= math.hypot(*s.vessel_velocity) <= 0.7
+        assert 2.0 <= math.hypot(*s.quad_position[:2]) <= 4.0 and 2.0 <= s.quad_position[2] <= 3.0
+        assert s.quad_position[2] > s.reference_altitude
+
+
+def test_rgb_array_render_shows_a_picture():
+    env = make_raw_env(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (480, 720, 3) and frame.dtype == np.uint8
+    colours = {tuple(c) for c in frame.reshape(-1, 3)[::97]}
+    assert len(colours) > 5  # sky, water, hull, pad, quadrotor, text
+    env.step(HOVER)
+    assert not np.array_equal(frame, env.render())
+    env.close()
+
+
+@pytest.mark.parametrize("action, message", [
+    ([np.nan, 0, 0, 0], "finite"),
+    ([np.inf, 0, 0, 0], "finite"),
+    ([9.81, 0, 0], "shape"),
+    (np.zeros((2, 4)), "shape"),
+    ("hover", "finite numbers"),
+])
+def test_bad_actions_raise(action, message):
+    env = make_raw_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        env.step(action)
+
+
+def test_out_of_bounds_action_is_saturated():
+    env = make_raw_env()
+    env.reset(options={"scenario": level_scenario()})
+    _, _, _, _, info = env.step(np.array([100.0, 0.0, 0.0, 0.0]))
+    assert info["applied_action"][0] == pytest.approx(env.action_space.high[0], rel=1e-6)
+    _, _, _, _, info = env.step(np.array([-5.0, 0.0, 0.0, 0.0]))
+    assert info["applied_action"][0] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"control_period": 0.0}, "control_period"),
+    ({"control_period": float("nan")}, "control_period"),
+    ({"substeps": 0}, "substeps"),
+    ({"substeps": 2.5}, "substeps"),
+    ({"render_mode": "ascii"}, "render_mode"),
+    ({"quadrotor": "heavy"}, "quadrotor"),
+])
+def test_bad_constructor_arguments_raise(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        make_raw_env(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"amplitude": 0.0}, "amplitude"),
+    ({"amplitude": float("nan")}, "amplitude"),
+    ({"wave_vector": (0.0, 0.0)}, "wave_vector"),
+    ({"wave_vector": (1.0, 1.0, 1.0)}, "wave_vector"),
+    ({"vessel_velocity": (20.0, 0.0)}, "vessel speed"),
+    ({"wave_vector": (1.0, 0.0), "vessel_velocity": (math.sqrt(9.81), 0.0)}, "encounter period"),
+    ({"pad_radius": 2.0}, "pad_radius"),
+    ({"quad_position": (0.0, 0.0, 0.2)}, "quad_position"),
+    ({"quad_position": (0.0, float("inf"), 3.0)}, "quad_position"),
+    ({"quad_attitude": (1.5, 0.0, 0.0)}, "quad_attitude"),
+    ({"reference_altitude": 0.3}, "reference_altitude"),
+])
+def test_bad_scenario_values_raise(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        Scenario(**kwargs)
+
+
+def test_bad_reset_options_raise():
+    env = make_raw_env()
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(options={"scenaro": Scenario()})
+    with pytest.raises(ValueError, match="Scenario"):
+        env.reset(options={"scenario": {"amplitude": 0.5}})
+    with pytest.raises(ValueError, match="flight envelope"):
+        env.reset(options={"scenario": Scenario(quad_position=(30.0, 0.0, 3.0))})
+    with pytest.raises(ValueError, match="QuadrotorParams.mass"):
+        QuadrotorParams(mass=-1.0)
+
+
+def test_scenario_round_trips_through_dict():
+    s = Scenario(phase=0.4, quad_position=(1.0, 2.0, 3.0))
+    assert Scenario(**s.to_dict()) == s
