@@ -1,0 +1,54 @@
+"""Run one controller for one episode: the loop every script and test shares."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from controllers.base import Controller
+from shiplanding_env import Scenario
+
+
+@dataclass
+class Episode:
+    """What happened in one episode: the final info and the sampled trajectory."""
+
+    info: dict
+    times: np.ndarray  # (T+1,) s
+    states: np.ndarray  # (T+1, 12) inertial quadrotor states
+    deck_heights: np.ndarray  # (T+1,) m
+    actions: np.ndarray  # (T, 4) applied inputs, physical units
+    rewards: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def landing(self) -> dict | None:
+        return self.info.get("landing")
+
+    @property
+    def termination_reason(self) -> str:
+        return self.info.get("termination_reason", "time_limit")
+
+
+def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None = None) -> Episode:
+    """Roll ``controller`` out on ``scenario`` in ShipLanding-v0 until it ends."""
+    own_env = env is None
+    env = env or gym.make("ShipLanding-v0")
+    obs, _ = env.reset(options={"scenario": scenario})
+    controller.reset(scenario)
+    raw = env.unwrapped
+    times, states, decks, actions, rewards = [raw.time], [raw.state.copy()], [scenario.deck.height(raw.time)], [], []
+    info: dict = {}
+    while True:
+        obs, reward, terminated, truncated, info = env.step(controller.act(obs))
+        times.append(raw.time)
+        states.append(raw.state.copy())
+        decks.append(scenario.deck.height(raw.time))
+        actions.append(info["applied_action"])
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    if own_env:
+        env.close()
+    return Episode(info, np.array(times), np.array(states), np.array(decks), np.array(actions), np.array(rewards))

@@ -1,0 +1,74 @@
+"""The NMPC quality check: the paper scenario and N seeds of ShipLanding-v0.
+
+    python -m evaluate.nmpc_quality [--seeds 50] [--controller nmpc]
+
+Seeds are passed to ``env.reset(seed=...)`` (the env's own scenario distribution).
+Prints success rate, median |peak_height_error|, median |impact_velocity|, median
+|peak_time_error| and the solver failure counts.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import gymnasium as gym
+import numpy as np
+
+import controllers
+import shiplanding_env  # noqa: F401
+from controllers.rollout import run_episode
+from shiplanding_env import Scenario
+
+
+def seeded_scenarios(count: int, first_seed: int = 0) -> list[Scenario]:
+    """The scenarios ``env.reset(seed=s)`` draws for s = first_seed, ..., first_seed + count - 1."""
+    env = gym.make("ShipLanding-v0")
+    scenarios = []
+    for seed in range(first_seed, first_seed + count):
+        env.reset(seed=seed)
+        scenarios.append(env.unwrapped.scenario)
+    env.close()
+    return scenarios
+
+
+def summary(episodes) -> dict:
+    landings = [e.landing for e in episodes]
+    touched = [l for l in landings if l is not None]
+    pick = lambda key: np.array([abs(l[key]) for l in touched])  # noqa: E731
+    return {
+        "episodes": len(episodes),
+        "success_rate": float(np.mean([bool(l and l["success"]) for l in landings])),
+        "median_abs_peak_height_error": float(np.median(pick("peak_height_error"))) if touched else float("nan"),
+        "median_abs_impact_velocity": float(np.median(pick("impact_velocity"))) if touched else float("nan"),
+        "median_abs_peak_time_error": float(np.median(pick("peak_time_error"))) if touched else float("nan"),
+    }
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", type=int, default=50)
+    parser.add_argument("--controller", default="nmpc", choices=controllers.available())
+    args = parser.parse_args(argv)
+    if args.seeds <= 0:
+        parser.error(f"--seeds must be positive, got {args.seeds}")
+    controller = controllers.make(args.controller)
+    rows = []
+    for label, scenarios in (("paper scenario", [Scenario.paper()]),
+                             (f"{args.seeds} seeds", seeded_scenarios(args.seeds))):
+        episodes, qp_fail, ipopt_fail = [], 0, 0
+        for scenario in scenarios:
+            episodes.append(run_episode(controller, scenario))
+            qp_fail += getattr(controller, "qp_failures", 0)
+            ipopt_fail += getattr(controller, "ipopt_failures", 0)
+        rows.append((label, summary(episodes), qp_fail, ipopt_fail))
+    print(f"controller {args.controller!r}")
+    print(f"{'set':<16}{'success':>9}{'med |dh| m':>12}{'med |v_imp| m/s':>17}{'med |dt| s':>12}"
+          f"{'QP fail':>9}{'IPOPT fail':>12}")
+    for label, s, qp_fail, ipopt_fail in rows:
+        print(f"{label:<16}{s['success_rate']:>9.0%}{s['median_abs_peak_height_error']:>12.4f}"
+              f"{s['median_abs_impact_velocity']:>17.3f}{s['median_abs_peak_time_error']:>12.3f}"
+              f"{qp_fail:>9}{ipopt_fail:>12}")
+
+
+if __name__ == "__main__":
+    main()
