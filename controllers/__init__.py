@@ -2,6 +2,7 @@
 
 * ``"nmpc"``: the paper's switched NMPC (:class:`controllers.nmpc.SwitchedNMPC`).
 * ``"naive"``: the same NMPC that descends as soon as it is aligned, with no peak timing.
+* ``"ppo"``: the shipped PPO agent (:class:`controllers.ppo.PPOController`; ``path=`` for another).
 """
 
 from controllers.base import Controller, available, make, register
@@ -21,7 +22,14 @@ def _naive(**kwargs):
     return SwitchedNMPC(wait_for_peak=False, **kwargs)
 
 
+def _ppo(**kwargs):
+    from controllers.ppo import PPOController
+
+    return PPOController(**kwargs)
+
+
 register("nmpc", _nmpc)
+register("ppo", _ppo)
 register("naive", _naive)
 
 __all__ = ["Controller", "available", "make", "register"]

@@ -17,7 +17,11 @@ class Controller(Protocol):
     ``reset(scenario)`` is called once at the start of each episode with the episode's
     :class:`~shiplanding_env.Scenario` (a model-based controller knows the sea state, as
     in the paper); ``act(observation)`` is then called once per control period with the
-    env's observation and returns the env's action (physical units, shape (4,)).
+    env's observation and returns the env's action (shape (4,)).
+
+    A controller may have an ``env_kwargs`` dict naming the env options its actions are
+    for (the PPO agent: ``{"action_mode": "attitude"}``); without one, actions are the
+    paper's input in physical units. The physical scenario is the same either way.
     """
 
     def reset(self, scenario: Scenario) -> None: ...

@@ -32,9 +32,13 @@ class Episode:
 
 
 def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None = None) -> Episode:
-    """Roll ``controller`` out on ``scenario`` in ShipLanding-v0 until it ends."""
+    """Roll ``controller`` out on ``scenario`` in ShipLanding-v0 until it ends.
+
+    Without ``env``, the env is made with the controller's ``env_kwargs`` attribute if it
+    has one (the PPO agent's action mode).
+    """
     own_env = env is None
-    env = env or gym.make("ShipLanding-v0")
+    env = env or gym.make("ShipLanding-v0", **getattr(controller, "env_kwargs", {}))
     obs, _ = env.reset(options={"scenario": scenario})
     controller.reset(scenario)
     raw = env.unwrapped

@@ -31,10 +31,22 @@ MAX_SPEED = 15.0
 MAX_ROLL_PITCH = 1.2
 MAX_BODY_RATE = 25.0
 
+ACTION_MODES = ("torques", "attitude")
+MAX_TILT_COMMAND = 0.4
+"""Roll/pitch command at |a| = 1 in the attitude action mode, rad."""
+MAX_YAW_RATE_COMMAND = 1.0
+"""Yaw-rate command at |a| = 1 in the attitude action mode, rad/s."""
+ATTITUDE_GAINS = np.array([150.0, 20.0, 10.0])
+"""Inner loop of the attitude mode: angle gain (1/s^2), rate gain (1/s), yaw-rate gain (1/s)."""
+
 TIME_PENALTY = 0.01
 LANDING_BONUS = 10.0
 SUCCESS_BONUS = 10.0
 CRASH_PENALTY = 10.0
+IMPACT_PENALTY = 15.0
+"""Per m/s of |impact_velocity| (capped at 2 m/s), subtracted at touchdown on the pad."""
+PEAK_HEIGHT_PENALTY = 20.0
+"""Per m of peak_height_error (capped at 0.5 m), subtracted at touchdown on the pad."""
 
 
 class ShipLandingEnv(gym.Env):
@@ -82,6 +94,15 @@ class ShipLandingEnv(gym.Env):
     mapped affinely onto the table's bounds (``-1`` to Min, ``1`` to Max) before the
     saturation: the rescaling a learning agent wants, inside the env.
 
+    With ``action_mode="attitude"`` (what the PPO agent uses) the action is an attitude
+    command in ``Box(-1, 1, (4,))``: collective thrust ``m g (1 + a_0)`` (``a = 0`` hovers),
+    roll and pitch angles ``0.4 a_1``, ``0.4 a_2`` rad and yaw rate ``1.0 a_3`` rad/s. An
+    inner loop at every RK4 substep turns it into the paper's input,
+    ``tau_x = I_xx (150 (phi_c - phi) - 20 p)``, the same for pitch, and
+    ``tau_z = I_zz 10 (r_c - r)``, which is saturated by the rotors as above. The
+    physics, scenarios and metrics are the same in both modes. ``info["applied_action"]``
+    is the mean applied input over the period.
+
     ## Observation Space
 
     ``Box(17,)``, float32. Relative quantities are quadrotor minus vessel/deck.
@@ -108,9 +129,11 @@ class ShipLandingEnv(gym.Env):
     ## Rewards
 
     Shaped for learning; it is *not* the evaluation metric (see ``info["landing"]``).
-    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt)``, each step gives
+    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)``
+    (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
+    centroid above the deck crest, 0 below it), each step gives
     ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
-    ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
+    ``10 - 15 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
     the pad ``-10``; touching the water or leaving the flight envelope gives ``-10``.
 
     ## Starting State
@@ -142,7 +165,8 @@ class ShipLandingEnv(gym.Env):
     ```python
     gymnasium.make("ShipLanding-v0", render_mode=None, control_period=0.1, substeps=10,
                    quadrotor=QuadrotorParams(), thresholds=SuccessThresholds(),
-                   scenario_sampler=sample_paper_scenario, normalize_actions=False)
+                   scenario_sampler=sample_paper_scenario, normalize_actions=False,
+                   action_mode="torques")
     ```
 
     * ``control_period``: seconds between actions (0.1 s, the paper's Ts).
@@ -151,6 +175,7 @@ class ShipLandingEnv(gym.Env):
     * ``thresholds``: :class:`SuccessThresholds` for ``info["landing"]["success"]``.
     * ``scenario_sampler``: ``rng -> Scenario`` used by ``reset`` without a scenario.
     * ``normalize_actions``: actions in [-1, 1] instead of physical units.
+    * ``action_mode``: ``"torques"`` (the paper's input) or ``"attitude"`` (see Action Space).
 
     ## Version History
 
@@ -168,6 +193,7 @@ class ShipLandingEnv(gym.Env):
         thresholds: SuccessThresholds | None = None,
         scenario_sampler: Callable[[np.random.Generator], Scenario] = sample_paper_scenario,
         normalize_actions: bool = False,
+        action_mode: str = "torques",
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -182,6 +208,8 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"quadrotor must be a QuadrotorParams, got {type(quadrotor).__name__}")
         if thresholds is not None and not isinstance(thresholds, SuccessThresholds):
             raise ValueError(f"thresholds must be a SuccessThresholds, got {type(thresholds).__name__}")
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if not isinstance(normalize_actions, bool):
             raise ValueError(f"normalize_actions must be True or False, got {normalize_actions!r}")
         if not callable(scenario_sampler):
@@ -195,11 +223,17 @@ class ShipLandingEnv(gym.Env):
         self.scenario_sampler = scenario_sampler
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.control_period)}
 
+        self.action_mode = action_mode
+        self._mode = sim.MODE_ATTITUDE if action_mode == "attitude" else sim.MODE_TORQUES
         low, high = self.quadrotor.input_box()
-        self.normalize_actions = normalize_actions
+        self.normalize_actions = normalize_actions or action_mode == "attitude"
         self._action_offset = 0.5 * (high + low)
         self._action_scale = 0.5 * (high - low)
-        if normalize_actions:
+        if action_mode == "attitude":
+            hover = self.quadrotor.hover_thrust
+            self._action_offset = np.array([hover, 0.0, 0.0, 0.0])
+            self._action_scale = np.array([hover, MAX_TILT_COMMAND, MAX_TILT_COMMAND, MAX_YAW_RATE_COMMAND])
+        if self.normalize_actions:
             self.action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
         else:
             self.action_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
@@ -266,7 +300,7 @@ class ShipLandingEnv(gym.Env):
             action = self._action_offset + self._action_scale * action
         contact, self.time = sim.advance(self.state, self.time, action, self._applied, self._constants,
                                          self._mix, self._mix_inv, self._w_lo, self._w_hi, self._sea,
-                                         self.substeps, self._h)
+                                         self.substeps, self._h, self._mode, ATTITUDE_GAINS)
         if contact == sim.INVALID_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
         limit, potential = sim.observe(self.state, self.time, self._sea, _OBS_LOW, _OBS_HIGH,
@@ -297,8 +331,8 @@ class ShipLandingEnv(gym.Env):
     def _landing_reward(landing: dict) -> float:
         if not landing["on_pad"]:
             return -CRASH_PENALTY
-        reward = (LANDING_BONUS - 5.0 * min(abs(landing["impact_velocity"]), 2.0)
-                  - 20.0 * min(landing["peak_height_error"], 0.5))
+        reward = (LANDING_BONUS - IMPACT_PENALTY * min(abs(landing["impact_velocity"]), 2.0)
+                  - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5))
         return reward + (SUCCESS_BONUS if landing["success"] else 0.0)
 
     def render(self):

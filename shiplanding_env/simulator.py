@@ -102,9 +102,31 @@ def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied):
         applied[i] = a
 
 
+MODE_TORQUES, MODE_ATTITUDE = 0, 1
+
+
 @numba.njit(cache=True)
-def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h):
+def _attitude_loop(x, command, gains, c, out):
+    """Inner loop of the attitude action mode: thrust and torques from the command.
+
+    ``command = [f_t, roll_cmd, pitch_cmd, yaw_rate_cmd]``; PD on roll and pitch, P on
+    the yaw rate, each scaled by the axis inertia; ``gains = [k_angle, k_rate, k_yaw]``.
+    """
+    ixx, iyy, izz = c[1], c[2], c[3]
+    out[0] = command[0]
+    out[1] = ixx * (gains[0] * (command[1] - x[6]) - gains[1] * x[9])
+    out[2] = iyy * (gains[0] * (command[2] - x[7]) - gains[1] * x[10])
+    out[3] = izz * gains[2] * (command[3] - x[11])
+
+
+@numba.njit(cache=True)
+def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h, mode, gains):
     """Integrate one control period in place.
+
+    ``mode`` MODE_TORQUES: ``action`` is the input, saturated once and held.
+    MODE_ATTITUDE: ``action`` is an attitude command; the inner loop recomputes the
+    input at every substep (zero-order hold at the substep rate). ``applied`` receives
+    the mean saturated input over the period.
 
     Returns ``(contact, t_end)``: ``contact`` is CONTACT_NONE, CONTACT_DECK or
     CONTACT_WATER (then ``x`` and ``t_end`` are the state and time of first contact,
@@ -113,19 +135,32 @@ def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h
     for i in range(4):
         if not math.isfinite(action[i]):
             return INVALID_ACTION, t
-    saturate_input(action, mix, mix_inv, w_lo, w_hi, applied)
+    u = np.empty(4)
+    request = np.empty(4)
+    mean = np.zeros(4)
+    if mode == MODE_TORQUES:
+        saturate_input(action, mix, mix_inv, w_lo, w_hi, u)
     x_next = np.empty(STATE_SIZE)
     for step in range(substeps):
         t0 = t + step * h
-        _rk4(x, applied, c, h, x_next)
+        if mode == MODE_ATTITUDE:
+            _attitude_loop(x, action, gains, c, request)
+            saturate_input(request, mix, mix_inv, w_lo, w_hi, u)
+        for i in range(4):
+            mean[i] += u[i]
+        _rk4(x, u, c, h, x_next)
         gap, surface = _contact_gap(x_next, t0 + h, sea)
         if gap <= 0.0:
-            tau = _locate_contact(x, t0, applied, c, h, sea, gap)
-            _rk4(x, applied, c, tau, x_next)
+            tau = _locate_contact(x, t0, u, c, h, sea, gap)
+            _rk4(x, u, c, tau, x_next)
             _, surface = _contact_gap(x_next, t0 + tau, sea)
             x[:] = x_next
+            for i in range(4):
+                applied[i] = mean[i] / (step + 1)
             return surface, t0 + tau
         x[:] = x_next
+    for i in range(4):
+        applied[i] = mean[i] / substeps
     return CONTACT_NONE, t + substeps * h
 
 
@@ -165,7 +200,8 @@ def observe(x, t, sea, low, high, limits, obs):
     """Fill the float32 observation; return ``(limit, potential)``.
 
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
-    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt)``.
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)`` with
+    ``h_crest`` the centroid's height above the deck crest (0 below it).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
@@ -199,6 +235,7 @@ def observe(x, t, sea, low, high, limits, obs):
     elif max(abs(x[9]), abs(x[10]), abs(x[11])) > limits[4]:
         limit = LIMIT_SPIN
     tilt = math.acos(min(1.0, max(-1.0, math.cos(x[6]) * math.cos(x[7]))))
+    above_crest = max(x[2] - (sea[SEA_DECK_OFFSET] + amplitude), 0.0)
     potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
-                  + 0.5 * tilt)
+                  + 0.5 * tilt + 0.5 * above_crest)
     return limit, potential

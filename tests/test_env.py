@@ -33,8 +33,9 @@ def test_check_env_passes_and_only_flags_the_physical_action_units():
     assert messages and all("symmetric and normalized" in m.lower() for m in messages), messages
 
 
-def test_check_env_passes_without_warnings_with_normalized_actions():
-    env = gym.make("ShipLanding-v0", normalize_actions=True).unwrapped
+@pytest.mark.parametrize("kwargs", [{"normalize_actions": True}, {"action_mode": "attitude"}])
+def test_check_env_passes_without_warnings_with_normalized_actions(kwargs):
+    env = gym.make("ShipLanding-v0", **kwargs).unwrapped
     assert _check_env_warnings(env) == []
 
 
@@ -269,3 +270,21 @@ def test_bad_reset_options_raise():
 def test_scenario_round_trips_through_dict():
     s = Scenario(phase=0.4, quad_position=(1.0, 2.0, 3.0))
     assert Scenario(**s.to_dict()) == s
+
+
+def test_attitude_mode_hovers_at_zero_and_tracks_commands():
+    env = make_raw_env(action_mode="attitude")
+    assert env.action_space.low.tolist() == [-1.0] * 4 and env.action_space.high.tolist() == [1.0] * 4
+    env.reset(options={"scenario": level_scenario()})
+    start = env.state.copy()
+    for _ in range(10):
+        _, _, _, _, info = env.step(np.zeros(4, dtype=np.float32))
+    np.testing.assert_allclose(env.state, start, atol=1e-9)
+    np.testing.assert_allclose(info["applied_action"], HOVER, atol=1e-9)
+    # A pitch command settles at 0.4 * a rad and accelerates the quadrotor towards +x.
+    for _ in range(10):
+        env.step(np.array([0.0, 0.0, 0.5, 0.0], dtype=np.float32))
+    assert env.state[7] == pytest.approx(0.2, abs=0.01)
+    assert env.state[3] > 0.5
+    with pytest.raises(ValueError, match="action_mode"):
+        make_raw_env(action_mode="rates")

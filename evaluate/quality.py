@@ -1,8 +1,10 @@
-"""The NMPC quality check: the paper scenario and N seeds of ShipLanding-v0.
+"""Quality check of one controller: the paper scenario and N seeds of ShipLanding-v0.
 
-    python -m evaluate.nmpc_quality [--seeds 50] [--controller nmpc]
+    python -m evaluate.quality [--controller nmpc] [--seeds 50] [--first-seed 0]
 
-Seeds are passed to ``env.reset(seed=...)`` (the env's own scenario distribution).
+Seeds ``first_seed .. first_seed + N - 1`` are passed to ``env.reset(seed=...)`` (the
+env's own scenario distribution). The shipped PPO agent was selected on seeds from
+1,000,000 up; check it on seeds it never saw, e.g. ``--first-seed 10000``.
 Prints success rate, median |peak_height_error|, median |impact_velocity|, median
 |peak_time_error| and the solver failure counts.
 """
@@ -47,21 +49,24 @@ def summary(episodes) -> dict:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=50)
+    parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--controller", default="nmpc", choices=controllers.available())
     args = parser.parse_args(argv)
     if args.seeds <= 0:
         parser.error(f"--seeds must be positive, got {args.seeds}")
+    if args.first_seed < 0:
+        parser.error(f"--first-seed must be >= 0, got {args.first_seed}")
     controller = controllers.make(args.controller)
     rows = []
     for label, scenarios in (("paper scenario", [Scenario.paper()]),
-                             (f"{args.seeds} seeds", seeded_scenarios(args.seeds))):
+                             (f"{args.seeds} seeds", seeded_scenarios(args.seeds, args.first_seed))):
         episodes, qp_fail, ipopt_fail = [], 0, 0
         for scenario in scenarios:
             episodes.append(run_episode(controller, scenario))
             qp_fail += getattr(controller, "qp_failures", 0)
             ipopt_fail += getattr(controller, "ipopt_failures", 0)
         rows.append((label, summary(episodes), qp_fail, ipopt_fail))
-    print(f"controller {args.controller!r}")
+    print(f"controller {args.controller!r}, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}")
     print(f"{'set':<16}{'success':>9}{'med |dh| m':>12}{'med |v_imp| m/s':>17}{'med |dt| s':>12}"
           f"{'QP fail':>9}{'IPOPT fail':>12}")
     for label, s, qp_fail, ipopt_fail in rows:

@@ -1,0 +1,46 @@
+"""``shiplanding-train`` / ``python -m train``: train PPO on ShipLanding-v0."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from train.config import DEFAULT_CONFIG, load_config
+
+EXAMPLES = """examples:
+  shiplanding-train                                  # the default config (train/ppo.json)
+  shiplanding-train --total-timesteps 200000 --out runs/short
+  shiplanding-train --resume runs/ppo/checkpoints/step_1000000 --out runs/ppo
+"""
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="shiplanding-train", description=__doc__, epilog=EXAMPLES,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="JSON config (default: %(default)s)")
+    parser.add_argument("--total-timesteps", type=int, help="override total_timesteps")
+    parser.add_argument("--n-envs", type=int, help="override n_envs")
+    parser.add_argument("--seed", type=int, help="override seed")
+    parser.add_argument("--out", type=Path, default=Path("runs/ppo"), help="output folder (default: %(default)s)")
+    parser.add_argument("--resume", type=Path, help="agent folder (a checkpoint) to continue from")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    try:
+        config = load_config(args.config, total_timesteps=args.total_timesteps, n_envs=args.n_envs, seed=args.seed)
+        if args.resume is not None and not args.resume.is_dir():
+            raise ValueError(f"--resume {str(args.resume)!r} is not an agent folder")
+    except ValueError as err:
+        parser.error(str(err))
+    from train.ppo import train
+
+    try:
+        final = train(config, args.out, resume=args.resume, progress_bar=not args.no_progress)
+    except KeyboardInterrupt:
+        return 130
+    print(f"final agent: {final}; best checkpoint: {args.out / 'best'}; curve: {args.out / 'learning_curve.csv'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

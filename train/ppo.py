@@ -1,0 +1,170 @@
+"""Train stable-baselines3 PPO on ShipLanding-v0, evaluating checkpoints on the landing metric.
+
+Output folder layout (``--out``):
+
+* ``best/``, ``last/``, ``final/``: agent folders (model, VecNormalize statistics,
+  metadata; see :mod:`controllers.ppo`). ``best`` is the checkpoint with the highest
+  success rate in the periodic evaluation (ties: lower median |impact velocity|).
+* ``checkpoints/step_<n>/``: periodic agent folders; ``--resume`` takes one.
+* ``learning_curve.csv``: timesteps, wall time, success rate, median |impact velocity|,
+  median |peak height error|, mean return of each evaluation.
+* ``tb/``: TensorBoard logs. ``config.json``: the configuration used.
+
+Interrupting (Ctrl-C) saves ``last/`` before exiting.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import shiplanding_env  # noqa: F401
+from controllers.ppo import PPOController, load_agent, save_agent
+from controllers.rollout import run_episode
+from shiplanding_env import Scenario
+from train.config import TrainConfig
+
+CURVE_FIELDS = ("timesteps", "wall_time_s", "success_rate", "median_abs_impact_velocity",
+                "median_abs_peak_height_error", "mean_return")
+
+
+def make_training_env(config: TrainConfig, seed: int):
+    """``n_envs`` monitored copies of the env in a DummyVecEnv, with VecNormalize."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    venv = make_vec_env(config.env_id, n_envs=config.n_envs, seed=seed, env_kwargs=dict(config.env_kwargs))
+    if config.normalize_observations or config.normalize_rewards:
+        venv = VecNormalize(venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards,
+                            gamma=config.gamma)
+    return venv
+
+
+def evaluation_scenarios(config: TrainConfig) -> list[Scenario]:
+    """Held-out scenarios: ``env.reset(seed=eval_seed + i)``, never used for training."""
+    env = gym.make(config.env_id, **config.env_kwargs)
+    scenarios = []
+    for i in range(config.eval_episodes):
+        env.reset(seed=config.eval_seed + i)
+        scenarios.append(env.unwrapped.scenario)
+    env.close()
+    return scenarios
+
+
+def evaluate_agent(folder: Path, scenarios: list[Scenario]) -> dict:
+    """Success rate and landing figures of the agent saved in ``folder``."""
+    controller = PPOController(folder)
+    episodes = [run_episode(controller, s) for s in scenarios]
+    landings = [e.landing for e in episodes if e.landing]
+    med = lambda key: float(np.median([abs(l[key]) for l in landings])) if landings else float("nan")  # noqa: E731
+    return {
+        "success_rate": float(np.mean([bool(e.landing and e.landing["success"]) for e in episodes])),
+        "median_abs_impact_velocity": med("impact_velocity"),
+        "median_abs_peak_height_error": med("peak_height_error"),
+        "mean_return": float(np.mean([e.rewards.sum() for e in episodes])),
+    }
+
+
+def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time: float):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    scenarios = evaluation_scenarios(config)
+    curve_path = out / "learning_curve.csv"
+
+    class LandingEvaluation(BaseCallback):
+        """Every ``eval_freq`` steps: save a checkpoint, evaluate it on the landing metric, keep the best."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.best = (-1.0, -np.inf)
+            self.last_eval = 0
+            self.last_checkpoint = 0
+
+        def _save(self, folder: Path) -> Path:
+            meta = {**metadata, "timesteps": int(self.num_timesteps),
+                    "wall_time_s": round(time.perf_counter() - start_time, 1)}
+            return save_agent(folder, self.model, self.model.get_vec_normalize_env(), meta)
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps - self.last_checkpoint >= config.checkpoint_freq:
+                self.last_checkpoint = self.num_timesteps
+                self._save(out / "checkpoints" / f"step_{self.num_timesteps}")
+            if self.num_timesteps - self.last_eval >= config.eval_freq:
+                self.last_eval = self.num_timesteps
+                folder = self._save(out / "last")
+                result = evaluate_agent(folder, scenarios)
+                row = {"timesteps": self.num_timesteps, "wall_time_s": round(time.perf_counter() - start_time, 1),
+                       **result}
+                new = not curve_path.exists()
+                with open(curve_path, "a", newline="") as f:
+                    writer = csv.DictWriter(f, fieldnames=CURVE_FIELDS)
+                    if new:
+                        writer.writeheader()
+                    writer.writerow(row)
+                for key, value in result.items():
+                    self.logger.record(f"landing/{key}", value)
+                score = (result["success_rate"], -result["median_abs_impact_velocity"])
+                if score > self.best:
+                    self.best = score
+                    self._save(out / "best")
+            return True
+
+    return LandingEvaluation()
+
+
+def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None, progress_bar: bool = True,
+          command: str | None = None) -> Path:
+    """Run (or resume) a training; returns the folder of the final agent."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    torch.set_num_threads(config.torch_threads)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+    metadata = {"env_id": config.env_id, "env_kwargs": dict(config.env_kwargs), "seed": config.seed,
+                "config": config.to_dict(),
+                "command": command or " ".join(shlex.quote(a) for a in sys.argv)}
+    venv = make_training_env(config, config.seed)
+    if resume is not None:
+        model, _, _ = load_agent(resume)
+        resume = Path(resume)
+        if isinstance(venv, VecNormalize):
+            venv = VecNormalize.load(str(resume / "vecnormalize.pkl"), venv.venv)
+        model.set_env(venv)
+        remaining = max(config.total_timesteps - model.num_timesteps, 0)
+        reset_timesteps = False
+    else:
+        model = PPO(
+            config.policy, venv, learning_rate=config.learning_rate, n_steps=config.n_steps,
+            batch_size=config.batch_size, n_epochs=config.n_epochs, gamma=config.gamma,
+            gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
+            vf_coef=config.vf_coef, max_grad_norm=config.max_grad_norm, seed=config.seed, device="cpu",
+            policy_kwargs={"net_arch": list(config.net_arch)}, tensorboard_log=str(out / "tb"), verbose=0,
+        )
+        remaining = config.total_timesteps
+        reset_timesteps = True
+    start = time.perf_counter()
+    callback = _landing_callback(config, out, metadata, start)
+    try:
+        model.learn(remaining, callback=callback, progress_bar=progress_bar, reset_num_timesteps=reset_timesteps,
+                    tb_log_name="ppo")
+    except KeyboardInterrupt:
+        save_agent(out / "last", model, model.get_vec_normalize_env(),
+                   {**metadata, "timesteps": int(model.num_timesteps), "interrupted": True,
+                    "wall_time_s": round(time.perf_counter() - start, 1)})
+        print(f"\ninterrupted at {model.num_timesteps} steps; saved {out / 'last'}", file=sys.stderr)
+        raise
+    final = save_agent(out / "final", model, model.get_vec_normalize_env(),
+                       {**metadata, "timesteps": int(model.num_timesteps),
+                        "wall_time_s": round(time.perf_counter() - start, 1)})
+    venv.close()
+    return final
