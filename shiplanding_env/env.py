@@ -43,7 +43,7 @@ TIME_PENALTY = 0.01
 LANDING_BONUS = 10.0
 SUCCESS_BONUS = 10.0
 CRASH_PENALTY = 10.0
-IMPACT_PENALTY = 15.0
+IMPACT_PENALTY = 5.0
 """Per m/s of |impact_velocity| (capped at 2 m/s), subtracted at touchdown on the pad."""
 PEAK_HEIGHT_PENALTY = 20.0
 """Per m of peak_height_error (capped at 0.5 m), subtracted at touchdown on the pad."""
@@ -133,7 +133,7 @@ class ShipLandingEnv(gym.Env):
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
     centroid above the deck crest, 0 below it), each step gives
     ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
-    ``10 - 15 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
+    ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
     the pad ``-10``; touching the water or leaving the flight envelope gives ``-10``.
 
     ## Starting State

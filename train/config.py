@@ -16,11 +16,12 @@ class TrainConfig:
     env_id: str = "ShipLanding-v0"
     env_kwargs: dict = field(default_factory=lambda: {"action_mode": "attitude"})
     n_envs: int = 8
-    total_timesteps: int = 3_000_000
+    total_timesteps: int = 4_000_000
     seed: int = 0
     policy: str = "MlpPolicy"
     net_arch: tuple[int, ...] = (128, 128)
     learning_rate: float = 3e-4
+    learning_rate_schedule: str = "linear"
     n_steps: int = 512
     batch_size: int = 512
     n_epochs: int = 10
@@ -69,6 +70,9 @@ class TrainConfig:
         object.__setattr__(self, "net_arch", arch)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"config key 'env_kwargs' must be an object, got {self.env_kwargs!r}")
+        if self.learning_rate_schedule not in ("constant", "linear"):
+            raise ValueError(f"config key 'learning_rate_schedule' must be 'constant' or 'linear', "
+                             f"got {self.learning_rate_schedule!r}")
         if self.policy != "MlpPolicy":
             raise ValueError(f"config key 'policy' must be 'MlpPolicy', got {self.policy!r}")
         if (self.n_envs * self.n_steps) % self.batch_size != 0:

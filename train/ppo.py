@@ -3,8 +3,8 @@
 Output folder layout (``--out``):
 
 * ``best/``, ``last/``, ``final/``: agent folders (model, VecNormalize statistics,
-  metadata; see :mod:`controllers.ppo`). ``best`` is the checkpoint with the highest
-  success rate in the periodic evaluation (ties: lower median |impact velocity|).
+  metadata; see :mod:`controllers.ppo`). ``best`` is the evaluated checkpoint with the
+  highest :func:`selection_score` (success rate first, softer touchdowns second).
 * ``checkpoints/step_<n>/``: periodic agent folders; ``--resume`` takes one.
 * ``learning_curve.csv``: timesteps, wall time, success rate, median |impact velocity|,
   median |peak height error|, mean return of each evaluation.
@@ -35,6 +35,12 @@ CURVE_FIELDS = ("timesteps", "wall_time_s", "success_rate", "median_abs_impact_v
                 "median_abs_peak_height_error", "mean_return")
 
 
+def selection_score(result: dict) -> float:
+    """``success_rate - 0.1 * median |impact velocity|``: 1 % of success is worth 0.1 m/s."""
+    speed = result["median_abs_impact_velocity"]
+    return result["success_rate"] - 0.1 * (speed if np.isfinite(speed) else 2.0)
+
+
 def make_training_env(config: TrainConfig, seed: int):
     """``n_envs`` monitored copies of the env in a DummyVecEnv, with VecNormalize."""
     from stable_baselines3.common.env_util import make_vec_env
@@ -45,6 +51,24 @@ def make_training_env(config: TrainConfig, seed: int):
         venv = VecNormalize(venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards,
                             gamma=config.gamma)
     return venv
+
+
+def build_model(config: TrainConfig, venv, tensorboard_log: str | None = None):
+    """A fresh SB3 PPO with the config's hyperparameters."""
+    from stable_baselines3 import PPO
+
+    rate = config.learning_rate
+    if config.learning_rate_schedule == "linear":
+        from stable_baselines3.common.utils import LinearSchedule
+
+        rate = LinearSchedule(config.learning_rate, 0.0, 1.0)  # decays to 0 over the run
+    return PPO(
+        config.policy, venv, learning_rate=rate, n_steps=config.n_steps,
+        batch_size=config.batch_size, n_epochs=config.n_epochs, gamma=config.gamma,
+        gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
+        vf_coef=config.vf_coef, max_grad_norm=config.max_grad_norm, seed=config.seed, device="cpu",
+        policy_kwargs={"net_arch": list(config.net_arch)}, tensorboard_log=tensorboard_log, verbose=0,
+    )
 
 
 def evaluation_scenarios(config: TrainConfig) -> list[Scenario]:
@@ -83,7 +107,7 @@ def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time
 
         def __init__(self) -> None:
             super().__init__()
-            self.best = (-1.0, -np.inf)
+            self.best = -np.inf
             self.last_eval = 0
             self.last_checkpoint = 0
 
@@ -110,7 +134,7 @@ def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time
                     writer.writerow(row)
                 for key, value in result.items():
                     self.logger.record(f"landing/{key}", value)
-                score = (result["success_rate"], -result["median_abs_impact_velocity"])
+                score = selection_score(result)
                 if score > self.best:
                     self.best = score
                     self._save(out / "best")
@@ -123,7 +147,6 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
           command: str | None = None) -> Path:
     """Run (or resume) a training; returns the folder of the final agent."""
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
     torch.set_num_threads(config.torch_threads)
@@ -143,13 +166,7 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
         remaining = max(config.total_timesteps - model.num_timesteps, 0)
         reset_timesteps = False
     else:
-        model = PPO(
-            config.policy, venv, learning_rate=config.learning_rate, n_steps=config.n_steps,
-            batch_size=config.batch_size, n_epochs=config.n_epochs, gamma=config.gamma,
-            gae_lambda=config.gae_lambda, clip_range=config.clip_range, ent_coef=config.ent_coef,
-            vf_coef=config.vf_coef, max_grad_norm=config.max_grad_norm, seed=config.seed, device="cpu",
-            policy_kwargs={"net_arch": list(config.net_arch)}, tensorboard_log=str(out / "tb"), verbose=0,
-        )
+        model = build_model(config, venv, tensorboard_log=str(out / "tb"))
         remaining = config.total_timesteps
         reset_timesteps = True
     start = time.perf_counter()

@@ -1,0 +1,62 @@
+"""Per-episode figures: landing metrics, time to land, control effort."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from controllers.rollout import Episode
+from shiplanding_env import QuadrotorParams, Scenario, landing_report
+
+LANDING_FIGURES = ("peak_time_error", "peak_height_error", "impact_velocity", "horizontal_speed", "offset", "tilt")
+"""Keys of ``info["landing"]`` that go into the episode table."""
+
+SUMMARY_FIGURES = {
+    "abs_peak_time_error": "|t_c - t_crest| [s]",
+    "peak_height_error": "z_crest - z_deck(t_c) [m]",
+    "abs_impact_velocity": "|vz_quad - vz_deck| [m/s]",
+    "horizontal_speed": "horizontal speed rel. vessel [m/s]",
+    "offset": "offset from pad centre [m]",
+    "tilt": "tilt at touchdown [rad]",
+    "time_to_land": "time to land [s]",
+    "control_effort": "control effort [s]",
+}
+"""Figures summarised per controller (over episodes that touched the deck), with their units."""
+
+
+def control_effort(actions: np.ndarray, dt: float, params: QuadrotorParams) -> float:
+    """``sum_k dt * sum_i ((u_k,i - u_hover,i) / half_range_i)^2`` over the applied inputs.
+
+    Each input is measured from hover (``[m g, 0, 0, 0]``) in units of half its range
+    (the action box), so thrust and torques weigh alike; unit: seconds.
+    """
+    actions = np.asarray(actions, dtype=float)
+    if actions.size == 0:
+        return 0.0
+    low, high = params.input_box()
+    hover = np.array([params.hover_thrust, 0.0, 0.0, 0.0])
+    scaled = (actions - hover) / (0.5 * (high - low))
+    return float(dt * np.sum(scaled**2))
+
+
+def episode_figures(episode: Episode, params: QuadrotorParams, control_period: float) -> dict:
+    """One row of ``episodes.csv`` (without the bookkeeping columns)."""
+    landing = episode.landing
+    row = {
+        "termination_reason": episode.termination_reason,
+        "success": bool(landing and landing["success"]),
+        "touched_deck": landing is not None,
+        "on_pad": bool(landing and landing["on_pad"]),
+        "time_to_land": float(landing["time"]) if landing else math.nan,
+        "steps": int(len(episode.actions)),
+        "control_effort": control_effort(episode.actions, control_period, params),
+    }
+    for key in LANDING_FIGURES:
+        row[key] = float(landing[key]) if landing else math.nan
+    return row
+
+
+def recompute_landing(times: np.ndarray, states: np.ndarray, scenario: Scenario, params: QuadrotorParams) -> dict:
+    """Landing figures from a saved trajectory whose last sample is the touchdown."""
+    return landing_report(np.asarray(states)[-1], float(np.asarray(times)[-1]), scenario, params)

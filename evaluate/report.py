@@ -1,0 +1,184 @@
+"""Summary statistics, the printed table, PNG figures and the Markdown report."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from evaluate.metrics import SUMMARY_FIGURES  # noqa: E402
+from evaluate.stats import describe, wilson_interval  # noqa: E402
+
+TABLE_FIGURES = ("abs_peak_time_error", "peak_height_error", "abs_impact_velocity", "offset", "time_to_land")
+
+
+def _number(value: str) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _figure_values(rows: list[dict], key: str) -> list[float]:
+    if key.startswith("abs_"):
+        return [abs(_number(r[key[4:]])) for r in rows]
+    return [_number(r[key]) for r in rows]
+
+
+def summarise(rows: list[dict], controllers: list[str]) -> dict:
+    """Per controller: success rate with a 95 % Wilson interval, and every figure described."""
+    summary = {}
+    for name in controllers:
+        mine = [r for r in rows if r["controller"] == name]
+        successes = sum(r["success"] == "True" for r in mine)
+        low, high = wilson_interval(successes, len(mine))
+        touched = [r for r in mine if r["touched_deck"] == "True"]
+        summary[name] = {
+            "episodes": len(mine),
+            "success_rate": successes / len(mine) if mine else math.nan,
+            "success_ci95": [low, high],
+            "touchdowns": len(touched),
+            "termination_reasons": {reason: sum(r["termination_reason"] == reason for r in mine)
+                                    for reason in sorted({r["termination_reason"] for r in mine})},
+            "qp_failures": int(sum(_number(r["qp_failures"]) for r in mine)),
+            "ipopt_failures": int(sum(_number(r["ipopt_failures"]) for r in mine)),
+            "figures": {key: describe(_figure_values(touched, key)) for key in SUMMARY_FIGURES},
+        }
+    return summary
+
+
+def format_table(summary: dict) -> str:
+    """Plain-text table: success with CI, then median [95 % CI] of the main figures."""
+    head = ["controller", "success [95% CI]"] + [f"{k} median [CI]" for k in TABLE_FIGURES]
+    lines = [head]
+    for name, s in summary.items():
+        lo, hi = s["success_ci95"]
+        cells = [name, f"{100 * s['success_rate']:.0f}% [{100 * lo:.0f}, {100 * hi:.0f}]"]
+        for key in TABLE_FIGURES:
+            d = s["figures"][key]
+            cells.append("n/a" if d["n"] == 0 else f"{d['median']:.3f} [{d['ci95'][0]:.3f}, {d['ci95'][1]:.3f}]")
+        lines.append(cells)
+    widths = [max(len(line[i]) for line in lines) for i in range(len(head))]
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(line, widths)) for line in lines)
+
+
+def markdown_table(summary: dict) -> str:
+    keys = ("abs_peak_time_error", "peak_height_error", "abs_impact_velocity", "offset", "time_to_land")
+    head = "| controller | success [95 % CI] | " + " | ".join(
+        f"{SUMMARY_FIGURES[k]}: median [95 % CI], IQM, p90" for k in keys) + " |"
+    lines = [head, "|" + "---|" * (2 + len(keys))]
+    for name, s in summary.items():
+        lo, hi = s["success_ci95"]
+        cells = [name, f"{100 * s['success_rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]"]
+        for key in keys:
+            d = s["figures"][key]
+            cells.append("n/a" if d["n"] == 0 else
+                         f"{d['median']:.3f} [{d['ci95'][0]:.3f}, {d['ci95'][1]:.3f}], {d['iqm']:.3f}, {d['p90']:.3f}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def plot_distributions(rows: list[dict], controllers: list[str], out: Path) -> Path:
+    keys = ("peak_height_error", "abs_peak_time_error", "abs_impact_velocity")
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for ax, key in zip(axes, keys):
+        data = []
+        for name in controllers:
+            values = [v for v in _figure_values([r for r in rows if r["controller"] == name and
+                                                 r["touched_deck"] == "True"], key) if np.isfinite(v)]
+            data.append(values if values else [math.nan])
+        ax.boxplot(data, showfliers=False)
+        ax.set_xticks(range(1, len(controllers) + 1), controllers)
+        for i, values in enumerate(data, start=1):
+            jitter = np.random.default_rng(i).uniform(-0.15, 0.15, len(values))
+            ax.scatter(i + jitter, values, s=6, alpha=0.5)
+        ax.set_title(SUMMARY_FIGURES[key], fontsize=9)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Touchdown figures per controller (episodes that touched the deck)", fontsize=10)
+    fig.tight_layout()
+    path = out / "distributions.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_example_trajectories(episodes: dict, scenario, out: Path) -> Path:
+    """Quadrotor height of each controller against the deck height, on one scenario."""
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    t_end = max(ep.times[-1] for ep in episodes.values())
+    fine = np.linspace(0.0, t_end, 600)
+    ax.plot(fine, [scenario.deck.height(t) for t in fine], color="tab:blue", lw=2, label="deck")
+    ax.axhline(scenario.deck.crest_height, color="k", ls=":", lw=1, label="crest (MWH)")
+    for name, ep in episodes.items():
+        line, = ax.plot(ep.times, ep.states[:, 2], label=f"{name}: quadrotor z")
+        if ep.landing:
+            ax.plot(ep.landing["time"], ep.states[-1, 2], "o", color=line.get_color())
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("z [m]")
+    ax.set_title("The same scenario for every controller (dots: touchdown)", fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    path = out / "trajectories.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Path) -> Path:
+    params = (("amplitude", "amplitude [m]"), ("vessel_speed", "vessel speed [m/s]"),
+              ("encounter_period", "encounter period [s]"), ("peak_deck_speed", "peak deck speed [m/s]"))
+    fig, axes = plt.subplots(1, len(params), figsize=(14, 3.5), sharey=True)
+    for ax, (key, label) in zip(axes, params):
+        values = np.array([_number(r[key]) for r in rows])
+        edges = np.unique(np.quantile(values, np.linspace(0, 1, 6)))
+        centres = 0.5 * (edges[1:] + edges[:-1])
+        for name in controllers:
+            mine = [r for r in rows if r["controller"] == name]
+            x = np.array([_number(r[key]) for r in mine])
+            ok = np.array([r["success"] == "True" for r in mine])
+            bins = np.clip(np.digitize(x, edges[1:-1]), 0, len(centres) - 1)
+            rate = [100 * ok[bins == b].mean() if np.any(bins == b) else np.nan for b in range(len(centres))]
+            ax.plot(centres, rate, marker="o", label=name)
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("success [%]")
+    axes[0].set_ylim(-5, 105)
+    axes[-1].legend(fontsize=8)
+    fig.suptitle("Success by scenario parameter (quintile bins)", fontsize=10)
+    fig.tight_layout()
+    path = out / "success_by_parameter.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def write_report(out: Path, summary: dict, run_info: dict, figures: list[Path]) -> Path:
+    (out / "summary.json").write_text(json.dumps({"run": run_info, "controllers": summary}, indent=2))
+    lines = [
+        "# shiplanding evaluation", "",
+        f"Suite `{run_info['suite']}`, {run_info['episodes']} episodes per controller, seed {run_info['seed']}; "
+        f"command: `{run_info['command']}`.", "",
+        "Success: touchdown on the pad with |impact velocity| <= 1 m/s and tilt <= 15 deg. Figures over the "
+        "episodes that touched the deck; CI: 95 % percentile bootstrap of the median (scipy), Wilson for the "
+        "success rate.", "",
+        markdown_table(summary), "",
+    ]
+    for name, s in summary.items():
+        reasons = ", ".join(f"{k}: {v}" for k, v in s["termination_reasons"].items())
+        lines.append(f"- **{name}**: {reasons}; QP failures {s['qp_failures']}, IPOPT failures "
+                     f"{s['ipopt_failures']}.")
+    lines.append("")
+    for path in figures:
+        lines += [f"![{path.stem}]({path.name})", ""]
+    lines += ["Files: `episodes.csv` (one row per episode), `timings.csv` (wall-clock figures), "
+              "`summary.json`, and with `--save-trajectories` `trajectories/*.npz`.", ""]
+    report = out / "report.md"
+    report.write_text("\n".join(lines))
+    return report

@@ -1,0 +1,138 @@
+"""PPO: config validation, a short training that saves/reloads/resumes, the shipped agent, bad files."""
+
+import json
+import shutil
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import controllers
+from controllers.ppo import SHIPPED_AGENT, PPOController, load_agent
+from controllers.rollout import run_episode
+from shiplanding_env import Scenario
+from train.__main__ import main as train_main
+from train.config import DEFAULT_CONFIG, load_config
+
+SHORT = {"total_timesteps": 2048, "n_envs": 2, "n_steps": 512, "batch_size": 256, "n_epochs": 2,
+         "eval_freq": 1024, "eval_episodes": 2, "checkpoint_freq": 1024, "net_arch": [32, 32]}
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    from train.ppo import train
+
+    root = tmp_path_factory.mktemp("ppo")
+    config_path = root / "short.json"
+    base = json.loads(DEFAULT_CONFIG.read_text())
+    config_path.write_text(json.dumps({**base, **SHORT}))
+    config = load_config(config_path)
+    final = train(config, root / "run", progress_bar=False, command="test")
+    return root, config_path, final
+
+
+def test_default_config_is_valid():
+    config = load_config()
+    assert config.env_kwargs == {"action_mode": "attitude"}
+    assert config.normalize_observations and not config.normalize_rewards
+    assert config.torch_threads == 1
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"learning_rat": 1e-3}, "unknown config key"),
+    ({"n_envs": 0}, "n_envs"),
+    ({"gamma": 1.5}, "gamma"),
+    ({"net_arch": []}, "net_arch"),
+    ({"batch_size": 1000}, "batch_size"),
+    ({"normalize_rewards": "yes"}, "normalize_rewards"),
+])
+def test_bad_config_values_are_rejected_with_the_key(tmp_path, change, message):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps({**json.loads(DEFAULT_CONFIG.read_text()), **change}))
+    with pytest.raises(ValueError, match=message):
+        load_config(path)
+
+
+def test_bad_config_file_and_flags(tmp_path, capsys):
+    with pytest.raises(ValueError, match="does not exist"):
+        load_config(tmp_path / "none.json")
+    (tmp_path / "broken.json").write_text("{not json")
+    with pytest.raises(ValueError, match="not valid JSON"):
+        load_config(tmp_path / "broken.json")
+    with pytest.raises(SystemExit):
+        train_main(["--n-envs", "-2"])
+    assert "n_envs" in capsys.readouterr().err
+
+
+def test_short_training_saves_reloads_and_acts_identically(short_run):
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    root, _, final = short_run
+    run = root / "run"
+    for folder in ("final", "best", "last", "checkpoints/step_1024"):
+        assert (run / folder / "model.zip").is_file() and (run / folder / "vecnormalize.pkl").is_file()
+    curve = (run / "learning_curve.csv").read_text().splitlines()
+    assert curve[0].startswith("timesteps,") and len(curve) == 3  # header + evaluations at 1024 and 2048
+    meta = json.loads((final / "agent.json").read_text())
+    assert meta["timesteps"] == 2048 and meta["env_kwargs"] == {"action_mode": "attitude"}
+
+    # The controller reproduces SB3's own loading path (PPO.load + VecNormalize.load).
+    controller = PPOController(final)
+    model = PPO.load(final / "model.zip", device="cpu")
+    venv = DummyVecEnv([lambda: gym.make("ShipLanding-v0", action_mode="attitude")])
+    vn = VecNormalize.load(str(final / "vecnormalize.pkl"), venv)
+    vn.training = False
+    env = gym.make("ShipLanding-v0", action_mode="attitude")
+    obs, _ = env.reset(seed=3)
+    controller.reset(env.unwrapped.scenario)
+    for _ in range(30):
+        mine = controller.act(obs)
+        theirs, _ = model.predict(vn.normalize_obs(obs[None])[0], deterministic=True)
+        np.testing.assert_allclose(mine, theirs, atol=1e-6)
+        obs, _, terminated, truncated, _ = env.step(mine)
+        if terminated or truncated:
+            break
+
+
+def test_resume_continues_from_a_checkpoint(short_run, tmp_path):
+    from train.ppo import train
+
+    root, config_path, _ = short_run
+    checkpoint = tmp_path / "ckpt"
+    shutil.copytree(root / "run" / "checkpoints" / "step_1024", checkpoint)
+    config = load_config(config_path, total_timesteps=3072)
+    final = train(config, tmp_path / "resumed", resume=checkpoint, progress_bar=False, command="test")
+    assert json.loads((final / "agent.json").read_text())["timesteps"] == 3072
+
+
+def test_shipped_agent_loads_and_acts_deterministically():
+    assert (SHIPPED_AGENT / "model.zip").stat().st_size < 5 * 1024 * 1024
+    a, b = controllers.make("ppo"), controllers.make("ppo")
+    scenario = Scenario.paper()
+    ep_a, ep_b = run_episode(a, scenario), run_episode(b, scenario)
+    np.testing.assert_array_equal(ep_a.actions, ep_b.actions)
+    assert a.env_kwargs == {"action_mode": "attitude"}
+
+
+def test_missing_truncated_and_foreign_checkpoints_raise(tmp_path):
+    with pytest.raises(ValueError, match="agent.json.*missing"):
+        load_agent(tmp_path)
+    agent = tmp_path / "agent"
+    shutil.copytree(SHIPPED_AGENT, agent)
+    data = (agent / "model.zip").read_bytes()
+    (agent / "model.zip").write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match="model.zip"):
+        load_agent(agent)
+    (agent / "model.zip").write_bytes(b"this is not a model")
+    with pytest.raises(ValueError, match="model.zip.*not a zip"):
+        load_agent(agent)
+    (agent / "model.zip").write_bytes(data)
+    (agent / "vecnormalize.pkl").write_bytes(b"\x80\x04junk")
+    with pytest.raises(ValueError, match="vecnormalize.pkl"):
+        load_agent(agent)
+    (agent / "agent.json").write_text(json.dumps({"format": "something-else"}))
+    with pytest.raises(ValueError, match="agent.json.*not a"):
+        load_agent(agent)
+    with pytest.raises(ValueError, match="agent.json"):
+        controllers.make("ppo", path=tmp_path / "nowhere")
