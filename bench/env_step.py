@@ -3,7 +3,7 @@
 Prints, as medians over repeats, the throughput of the ``step()`` calls alone (resets
 are timed separately: random actions crash within a few steps), of the whole loop with
 resets, and of a plain numpy implementation of the same physics (rotor saturation and
-10 RK4 substeps per 0.1 s, :func:`shiplanding_env.dynamics.numpy_rk4_step`) as the
+5 RK4 substeps per 0.1 s, :func:`shiplanding_env.dynamics.numpy_rk4_step`) as the
 in-run baseline.
 
     python -m bench.env_step [--steps 100000] [--repeats 5]
@@ -60,8 +60,8 @@ def measure_numpy_baseline(steps: int, seed: int) -> float:
     start = time.perf_counter()
     for i in range(steps):
         u = mix @ np.clip(mix_inv @ actions[i & 4095], w_lo, w_hi)
-        for _ in range(10):
-            x = numpy_rk4_step(x, u, c, 0.01)
+        for _ in range(5):
+            x = numpy_rk4_step(x, u, c, 0.02)
         if abs(x[6]) > 1.2 or abs(x[7]) > 1.2:
             x = shiplanding_env.Scenario().initial_state()
     return steps / (time.perf_counter() - start)

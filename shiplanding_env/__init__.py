@@ -21,6 +21,7 @@ if "ShipLanding-v0" not in registry:
     register(
         id="ShipLanding-v0",
         entry_point="shiplanding_env.env:ShipLandingEnv",
+        vector_entry_point="shiplanding_env.vector:ShipLandingVectorEnv",
         max_episode_steps=MAX_EPISODE_STEPS,
     )
 

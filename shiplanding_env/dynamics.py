@@ -1,7 +1,7 @@
 """The quadrotor equations of motion, written once (paper eqs. (1)-(5)).
 
 :func:`state_derivative` is plain scalar Python. The simulator compiles it with numba;
-:func:`casadi_state_derivative` re-binds the same code to CasADi's ``sin``/``cos``/``tan``
+:func:`casadi_state_derivative` re-binds the same code to CasADi's ``sin`` and ``cos``
 so that the NMPC's prediction model is *this* function, not a copy of it.
 
 State ``x = [p (3), v (3), rpy (3), omega_body (3)]``: inertial position, inertial
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import types
-from math import cos, sin, tan
+from math import cos, sin
 
 import numpy as np
 
@@ -42,7 +42,7 @@ def state_derivative(x, u, c):
     s_phi, c_phi = sin(phi), cos(phi)
     s_the, c_the = sin(theta), cos(theta)
     s_psi, c_psi = sin(psi), cos(psi)
-    t_the = tan(theta)
+    t_the = s_the / c_the
 
     # Third column of R (body z axis in the inertial frame) times the thrust.
     ax = (c_psi * s_the * c_phi + s_psi * s_phi) * f_t / m - kfx * vx / m
@@ -83,7 +83,7 @@ def casadi_state_derivative(x, u, c):
     """:func:`state_derivative` evaluated on CasADi symbols; returns a 12x1 expression."""
     import casadi
 
-    namespace = dict(state_derivative.__globals__, sin=casadi.sin, cos=casadi.cos, tan=casadi.tan)
+    namespace = dict(state_derivative.__globals__, sin=casadi.sin, cos=casadi.cos)
     symbolic = types.FunctionType(state_derivative.__code__, namespace, "casadi_state_derivative")
     return casadi.vertcat(*symbolic(x, u, c))
 

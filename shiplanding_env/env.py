@@ -49,6 +49,15 @@ PEAK_HEIGHT_PENALTY = 20.0
 """Per m of peak_height_error (capped at 0.5 m), subtracted at touchdown on the pad."""
 
 
+def landing_reward(landing: dict) -> float:
+    """The touchdown term of the reward (see the env docstring)."""
+    if not landing["on_pad"]:
+        return -CRASH_PENALTY
+    reward = (LANDING_BONUS - IMPACT_PENALTY * min(abs(landing["impact_velocity"]), 2.0)
+              - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5))
+    return reward + (SUCCESS_BONUS if landing["success"] else 0.0)
+
+
 class ShipLandingEnv(gym.Env):
     r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wave peak.
 
@@ -67,7 +76,7 @@ class ShipLandingEnv(gym.Env):
       ``T_max = 2 pi / |omega - k . v|`` (13).
 
     Integrator: classical RK4 with ``substeps`` equal steps per control period
-    (default 10 steps of 0.01 s in a period of 0.1 s, the paper's Ts). The input is
+    (default 5 steps of 0.02 s in a period of 0.1 s, the paper's Ts). The input is
     held constant over the period. Touchdown (first contact of the landing gear with
     the deck, or with the water off the deck) is located inside the integration step by
     root finding on the RK4 step length, to about 1e-12 s.
@@ -163,7 +172,7 @@ class ShipLandingEnv(gym.Env):
     ## Arguments
 
     ```python
-    gymnasium.make("ShipLanding-v0", render_mode=None, control_period=0.1, substeps=10,
+    gymnasium.make("ShipLanding-v0", render_mode=None, control_period=0.1, substeps=5,
                    quadrotor=QuadrotorParams(), thresholds=SuccessThresholds(),
                    scenario_sampler=sample_paper_scenario, normalize_actions=False,
                    action_mode="torques")
@@ -188,7 +197,7 @@ class ShipLandingEnv(gym.Env):
         self,
         render_mode: str | None = None,
         control_period: float = 0.1,
-        substeps: int = 10,
+        substeps: int = 5,
         quadrotor: QuadrotorParams | None = None,
         thresholds: SuccessThresholds | None = None,
         scenario_sampler: Callable[[np.random.Generator], Scenario] = sample_paper_scenario,
@@ -247,6 +256,7 @@ class ShipLandingEnv(gym.Env):
         self._limits = np.array([MAX_HORIZONTAL_DISTANCE, MAX_ALTITUDE, MAX_SPEED,
                                  MAX_ROLL_PITCH, MAX_BODY_RATE])
         self._applied = np.zeros(4)
+        self._work = np.zeros(sim.WORK_SIZE)
         self._obs = np.zeros(sim.OBS_SIZE, dtype=np.float32)
         self.scenario: Scenario | None = None
         self.state = np.zeros(12)
@@ -300,7 +310,7 @@ class ShipLandingEnv(gym.Env):
             action = self._action_offset + self._action_scale * action
         contact, self.time = sim.advance(self.state, self.time, action, self._applied, self._constants,
                                          self._mix, self._mix_inv, self._w_lo, self._w_hi, self._sea,
-                                         self.substeps, self._h, self._mode, ATTITUDE_GAINS)
+                                         self.substeps, self._h, self._mode, ATTITUDE_GAINS, self._work)
         if contact == sim.INVALID_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
         limit, potential = sim.observe(self.state, self.time, self._sea, _OBS_LOW, _OBS_HIGH,
@@ -313,7 +323,7 @@ class ShipLandingEnv(gym.Env):
             landing = landing_report(self.state, self.time, self.scenario, self.quadrotor, self.thresholds)
             info["termination_reason"] = "touchdown"
             info["landing"] = landing
-            reward += self._landing_reward(landing)
+            reward += landing_reward(landing)
         elif contact == sim.CONTACT_WATER:
             info["termination_reason"] = "water"
             reward -= CRASH_PENALTY
@@ -326,14 +336,6 @@ class ShipLandingEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return self._obs.copy(), float(reward), terminated, False, info
-
-    @staticmethod
-    def _landing_reward(landing: dict) -> float:
-        if not landing["on_pad"]:
-            return -CRASH_PENALTY
-        reward = (LANDING_BONUS - IMPACT_PENALTY * min(abs(landing["impact_velocity"]), 2.0)
-                  - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5))
-        return reward + (SUCCESS_BONUS if landing["success"] else 0.0)
 
     def render(self):
         if self.render_mode is None:

@@ -115,7 +115,18 @@ def sample_paper_scenario(rng: np.random.Generator) -> Scenario:
     velocity and body rates        zero
     ============================  ==============================================
     """
-    u = rng.random(12).tolist()  # one draw for every uniform below, in this order
+    return paper_scenario_from_uniforms(rng.random(PAPER_SAMPLE_SIZE).tolist())
+
+
+PAPER_SAMPLE_SIZE = 12
+"""Uniform draws per scenario of :func:`sample_paper_scenario` (one ``rng.random(12)`` call)."""
+
+
+def paper_scenario_from_uniforms(u) -> Scenario:
+    """The scenario :func:`sample_paper_scenario` makes from its 12 U(0, 1) draws ``u``.
+
+    The native vector env computes the same formulas in compiled code; a test holds both equal.
+    """
     k_norm = math.sqrt(2.0) * (0.8 + 0.4 * u[0])
     k_dir = math.radians(45.0 - 15.0 + 30.0 * u[1])
     amplitude = 0.4 + 0.2 * u[2]

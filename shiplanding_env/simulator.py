@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from shiplanding_env.dynamics import STATE_SIZE, state_derivative
-from shiplanding_env.params import QuadrotorParams
+from shiplanding_env.params import GRAVITY, QuadrotorParams
 from shiplanding_env.scenario import Scenario
 
 _derivative = numba.njit(cache=True, inline="always")(state_derivative)
@@ -48,10 +48,13 @@ def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
     return sea
 
 
+WORK_SIZE = 64
+"""Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing)."""
+
+
 @numba.njit(cache=True)
-def _rk4(x, u, c, h, out):
+def _rk4(x, u, c, h, out, tmp):
     k1 = _derivative(x, u, c)
-    tmp = np.empty(STATE_SIZE)
     for i in range(STATE_SIZE):
         tmp[i] = x[i] + 0.5 * h * k1[i]
     k2 = _derivative(tmp, u, c)
@@ -67,7 +70,21 @@ def _rk4(x, u, c, h, out):
 
 @numba.njit(cache=True)
 def _contact_gap(x, t, sea):
-    """Height of the landing gear above the surface under it, and which surface that is."""
+    """Height of the landing gear above the surface under it, and which surface that is.
+
+    Far above the highest possible surface (the crest of deck or water) the exact gap is
+    not needed: a positive lower bound is returned without any trigonometry.
+    """
+    highest = max(sea[SEA_DECK_OFFSET], 0.0) + sea[SEA_AMPLITUDE]
+    bound = x[2] - sea[SEA_GEAR_HEIGHT] - highest
+    if bound > 0.05:
+        return bound, CONTACT_NONE
+    return _exact_contact_gap(x, t, sea)
+
+
+@numba.njit(cache=True)
+def _exact_contact_gap(x, t, sea):
+    """Height of the landing gear point above the deck or water under it."""
     gear = sea[SEA_GEAR_HEIGHT]
     s_phi, c_phi = math.sin(x[6]), math.cos(x[6])
     s_the, c_the = math.sin(x[7]), math.cos(x[7])
@@ -87,9 +104,8 @@ def _contact_gap(x, t, sea):
 
 
 @numba.njit(cache=True)
-def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied):
-    """Map the requested input to squared rotor speeds, clip them, map back (eq. (3))."""
-    ws = np.empty(4)
+def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied, ws):
+    """Map the requested input to squared rotor speeds, clip them, map back (eq. (3)); ``ws`` is scratch (4)."""
     for i in range(4):
         w = 0.0
         for j in range(4):
@@ -120,7 +136,7 @@ def _attitude_loop(x, command, gains, c, out):
 
 
 @numba.njit(cache=True)
-def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h, mode, gains):
+def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h, mode, gains, work):
     """Integrate one control period in place.
 
     ``mode`` MODE_TORQUES: ``action`` is the input, saturated once and held.
@@ -131,29 +147,29 @@ def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h
     Returns ``(contact, t_end)``: ``contact`` is CONTACT_NONE, CONTACT_DECK or
     CONTACT_WATER (then ``x`` and ``t_end`` are the state and time of first contact,
     located to ~1e-12 s inside the substep), or INVALID_ACTION if the action is not finite.
+    ``work`` is scratch of at least WORK_SIZE floats.
     """
     for i in range(4):
         if not math.isfinite(action[i]):
             return INVALID_ACTION, t
-    u = np.empty(4)
-    request = np.empty(4)
-    mean = np.zeros(4)
+    x_next, tmp, x_try = work[0:12], work[12:24], work[24:36]
+    u, request, mean, ws = work[36:40], work[40:44], work[44:48], work[48:52]
+    mean[:] = 0.0
     if mode == MODE_TORQUES:
-        saturate_input(action, mix, mix_inv, w_lo, w_hi, u)
-    x_next = np.empty(STATE_SIZE)
+        saturate_input(action, mix, mix_inv, w_lo, w_hi, u, ws)
     for step in range(substeps):
         t0 = t + step * h
         if mode == MODE_ATTITUDE:
             _attitude_loop(x, action, gains, c, request)
-            saturate_input(request, mix, mix_inv, w_lo, w_hi, u)
+            saturate_input(request, mix, mix_inv, w_lo, w_hi, u, ws)
         for i in range(4):
             mean[i] += u[i]
-        _rk4(x, u, c, h, x_next)
+        _rk4(x, u, c, h, x_next, tmp)
         gap, surface = _contact_gap(x_next, t0 + h, sea)
         if gap <= 0.0:
-            tau = _locate_contact(x, t0, u, c, h, sea, gap)
-            _rk4(x, u, c, tau, x_next)
-            _, surface = _contact_gap(x_next, t0 + tau, sea)
+            tau = _locate_contact(x, t0, u, c, h, sea, gap, x_try, tmp)
+            _rk4(x, u, c, tau, x_next, tmp)
+            _, surface = _exact_contact_gap(x_next, t0 + tau, sea)
             x[:] = x_next
             for i in range(4):
                 applied[i] = mean[i] / (step + 1)
@@ -165,11 +181,10 @@ def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h
 
 
 @numba.njit(cache=True)
-def _locate_contact(x, t0, u, c, h, sea, gap_end):
+def _locate_contact(x, t0, u, c, h, sea, gap_end, x_try, tmp):
     """Smallest ``tau`` in (0, h] with zero gear gap (Illinois regula falsi on an RK4 step)."""
-    x_try = np.empty(STATE_SIZE)
     a, b = 0.0, h
-    ga, _ = _contact_gap(x, t0, sea)
+    ga, _ = _exact_contact_gap(x, t0, sea)
     gb = gap_end
     if ga <= 0.0:
         return 0.0
@@ -178,8 +193,8 @@ def _locate_contact(x, t0, u, c, h, sea, gap_end):
         tau = b - gb * (b - a) / (gb - ga)
         if not (a < tau < b):
             tau = 0.5 * (a + b)
-        _rk4(x, u, c, tau, x_try)
-        g, _ = _contact_gap(x_try, t0 + tau, sea)
+        _rk4(x, u, c, tau, x_try, tmp)
+        g, _ = _exact_contact_gap(x_try, t0 + tau, sea)
         if g > 0.0:
             a, ga = tau, g
             if side == -1:
@@ -239,3 +254,71 @@ def observe(x, t, sea, low, high, limits, obs):
     potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
                   + 0.5 * tilt + 0.5 * above_crest)
     return limit, potential
+
+
+# --- batched kernels for the native vector env ---------------------------------------------------
+
+
+@numba.njit(cache=True)
+def paper_scenario_arrays(u, template, sea, state):
+    """Sea array and initial state of ``paper_scenario_from_uniforms(u)``, compiled.
+
+    ``template`` is the sea array of a default Scenario (vessel start, deck geometry, gear);
+    the fields the sampler varies are overwritten. Same formulas as the Python sampler.
+    """
+    deg = math.pi / 180.0
+    k_norm = math.sqrt(2.0) * (0.8 + 0.4 * u[0])
+    k_dir = (45.0 - 15.0 + 30.0 * u[1]) * deg
+    speed = 0.3 + 0.4 * u[4]
+    heading = (-15.0 + 30.0 * u[5]) * deg
+    distance = 2.0 + 2.0 * u[6]
+    bearing = 2.0 * math.pi * u[7]
+    sea[:] = template
+    sea[SEA_KX] = k_norm * math.cos(k_dir)
+    sea[SEA_KY] = k_norm * math.sin(k_dir)
+    sea[SEA_AMPLITUDE] = 0.4 + 0.2 * u[2]
+    sea[SEA_OMEGA] = math.sqrt(GRAVITY * math.hypot(sea[SEA_KX], sea[SEA_KY]))
+    sea[SEA_PHASE] = 2.0 * math.pi * u[3]
+    sea[SEA_VESSEL_VX] = speed * math.cos(heading)
+    sea[SEA_VESSEL_VY] = speed * math.sin(heading)
+    sea[SEA_RATE] = sea[SEA_KX] * sea[SEA_VESSEL_VX] + sea[SEA_KY] * sea[SEA_VESSEL_VY] - sea[SEA_OMEGA]
+    sea[SEA_PERIOD] = 2.0 * math.pi / abs(sea[SEA_RATE])
+    state[:] = 0.0
+    state[0] = distance * math.cos(bearing)
+    state[1] = distance * math.sin(bearing)
+    state[2] = 2.0 + u[8]
+    state[6] = -0.05 + 0.1 * u[9]
+    state[7] = -0.05 + 0.1 * u[10]
+    state[8] = (math.pi / 6) * (2.0 * u[11] - 1.0)
+
+
+@numba.njit(cache=True)
+def batch_reset(indices, uniforms, template, states, times, seas, low, high, limits, obs, potentials):
+    """Start a paper-distribution episode in each env of ``indices`` from its row of ``uniforms``."""
+    for j in range(indices.shape[0]):
+        i = indices[j]
+        paper_scenario_arrays(uniforms[j], template, seas[i], states[i])
+        times[i] = 0.0
+        _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
+
+
+def _batch_advance(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
+                   low, high, limits, obs, potentials, rewards, contacts, limit_codes, active, time_penalty, work):
+    """``advance`` + ``observe`` for every active env; shaping reward into ``rewards``."""
+    for i in numba.prange(states.shape[0]):
+        if not active[i]:
+            continue
+        contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
+                             substeps, h, mode, gains, work[i])
+        contacts[i] = contact
+        times[i] = t
+        limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
+        limit_codes[i] = limit
+        rewards[i] = potential - potentials[i] - time_penalty
+        potentials[i] = potential
+
+
+batch_advance = numba.njit(cache=True, parallel=True)(_batch_advance)
+"""Parallel over envs (numba threads): for large batches."""
+batch_advance_serial = numba.njit(cache=True)(_batch_advance)
+"""One thread: for small batches, where starting threads costs more than it saves."""

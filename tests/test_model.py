@@ -126,11 +126,11 @@ def test_saturation_clips_squared_rotor_speeds():
     low, high = p.input_box()
     for _ in range(200):
         request = rng.uniform(low * 1.5, high * 1.5)
-        saturate_input(request, mix, mix_inv, w_lo, w_hi, applied)
+        saturate_input(request, mix, mix_inv, w_lo, w_hi, applied, np.empty(4))
         w = mix_inv @ applied
         assert np.all(w >= w_lo - 1e-6) and np.all(w <= w_hi + 1e-6)
         np.testing.assert_allclose(w, np.clip(mix_inv @ request, w_lo, w_hi), atol=1e-6)
-    saturate_input(HOVER, mix, mix_inv, w_lo, w_hi, applied)
+    saturate_input(HOVER, mix, mix_inv, w_lo, w_hi, applied, np.empty(4))
     np.testing.assert_allclose(applied, HOVER, atol=1e-12)
     assert high[0] == pytest.approx(4 * p.thrust_factor * p.rotor_speed_max**2)
     assert 2.4 < high[0] / p.hover_thrust < 2.8

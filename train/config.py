@@ -16,6 +16,7 @@ class TrainConfig:
     env_id: str = "ShipLanding-v0"
     env_kwargs: dict = field(default_factory=lambda: {"action_mode": "attitude"})
     n_envs: int = 8
+    vec_env: str = "native"
     total_timesteps: int = 4_000_000
     seed: int = 0
     policy: str = "MlpPolicy"
@@ -70,6 +71,8 @@ class TrainConfig:
         object.__setattr__(self, "net_arch", arch)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"config key 'env_kwargs' must be an object, got {self.env_kwargs!r}")
+        if self.vec_env not in ("native", "dummy"):
+            raise ValueError(f"config key 'vec_env' must be 'native' or 'dummy', got {self.vec_env!r}")
         if self.learning_rate_schedule not in ("constant", "linear"):
             raise ValueError(f"config key 'learning_rate_schedule' must be 'constant' or 'linear', "
                              f"got {self.learning_rate_schedule!r}")

@@ -42,11 +42,16 @@ def selection_score(result: dict) -> float:
 
 
 def make_training_env(config: TrainConfig, seed: int):
-    """``n_envs`` monitored copies of the env in a DummyVecEnv, with VecNormalize."""
+    """``n_envs`` envs (native vectorised, or monitored copies in a DummyVecEnv), with VecNormalize."""
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    venv = make_vec_env(config.env_id, n_envs=config.n_envs, seed=seed, env_kwargs=dict(config.env_kwargs))
+    if config.vec_env == "native":
+        from train.vec_env import NativeVecEnv
+
+        venv = NativeVecEnv(config.n_envs, seed=seed, **config.env_kwargs)
+    else:
+        venv = make_vec_env(config.env_id, n_envs=config.n_envs, seed=seed, env_kwargs=dict(config.env_kwargs))
     if config.normalize_observations or config.normalize_rewards:
         venv = VecNormalize(venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards,
                             gamma=config.gamma)

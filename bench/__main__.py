@@ -1,0 +1,56 @@
+"""Every benchmark of the project in one run: ``python -m bench`` (about 5 minutes).
+
+Prints one table (figure, value, in-run baseline, ratio) and writes ``bench/results.json``.
+Run it on an otherwise idle machine; figures are medians of repeated runs.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+from pathlib import Path
+
+from bench import env_step, evaluate_speed, nmpc_solve, ppo_train, vector_step
+
+RESULTS = Path(__file__).with_name("results.json")
+
+
+def main() -> None:
+    started = time.strftime("%Y-%m-%d %H:%M")
+    results = {"date": started, "machine": f"{platform.machine()}, {platform.python_version()}",
+               "env_step": env_step.run(), "vector_step": vector_step.run(), "nmpc_solve": nmpc_solve.run(),
+               "ppo_train": ppo_train.run(), "evaluate": evaluate_speed.run()}
+    RESULTS.write_text(json.dumps(results, indent=2, default=str))
+    e, v, n, p, ev = (results[k] for k in ("env_step", "vector_step", "nmpc_solve", "ppo_train", "evaluate"))
+    rows = [
+        ("single env step() (gym.make, random actions)", f"{e['env_step_per_s']:,.0f} steps/s",
+         f"plain numpy {e['numpy_baseline_step_per_s']:,.0f} steps/s", e["speedup_vs_numpy"]),
+        ("single env loop incl. resets", f"{e['env_loop_with_resets_per_s']:,.0f} steps/s", "", None),
+    ]
+    for size, r in v.items():
+        rows.append((f"native vector env, N = {size}", f"{r['native_steps_per_s']:,.0f} steps/s",
+                     f"SyncVectorEnv {r['sync_steps_per_s']:,.0f} steps/s", r["speedup"]))
+    rti, ipopt = n["rti"], n["ipopt"]
+    rows += [
+        ("NMPC solve per sample, median (RTI + HPIPM)", f"{rti['total_median_ms']:.2f} ms",
+         f"IPOPT {ipopt['total_median_ms']:.2f} ms", ipopt["total_median_ms"] / rti["total_median_ms"]),
+        ("NMPC solve per sample, p95 / max", f"{rti['total_p95_ms']:.2f} / {rti['total_max_ms']:.2f} ms",
+         f"IPOPT {ipopt['total_p95_ms']:.2f} / {ipopt['total_max_ms']:.2f} ms", None),
+        ("PPO training (default config)", f"{p['steps_per_s']:,.0f} steps/s",
+         f"DummyVecEnv {p['dummy_vec_env_steps_per_s']:,.0f} steps/s",
+         p["steps_per_s"] / p["dummy_vec_env_steps_per_s"]),
+        (f"PPO training with {p['default_threads']} torch threads", f"{p['default_threads_steps_per_s']:,.0f} steps/s",
+         "1 thread", p["default_threads_steps_per_s"] / p["steps_per_s"]),
+        (f"evaluation, {ev['episodes']} NMPC episodes (--jobs 2)", f"{ev['wall_s_jobs2']:.1f} s",
+         f"--jobs 1 {ev['wall_s_jobs1']:.1f} s", ev["speedup"]),
+    ]
+    print(f"shiplanding benchmarks, {started}, {results['machine']}")
+    print("| figure | value | in-run baseline | ratio |\n|---|---|---|---|")
+    for name, value, baseline, ratio in rows:
+        print(f"| {name} | {value} | {baseline} | {'' if ratio is None else f'{ratio:.1f} x'} |")
+    print(f"written to {RESULTS}")
+
+
+if __name__ == "__main__":
+    main()
