@@ -40,6 +40,7 @@ from controllers.ocp import NX, LandingOCP
 from controllers.switching import gamma as gamma_of
 from controllers.switching import steps_to_peak, xi
 from shiplanding_env import QuadrotorParams, Scenario
+from shiplanding_env.env import OBSERVATION_SIZE
 
 
 @dataclass
@@ -206,8 +207,8 @@ class SwitchedNMPC:
         if self.scenario is None:
             raise RuntimeError("act() called before reset(scenario)")
         observation = np.asarray(observation, dtype=float)
-        if observation.shape != (17,):
-            raise ValueError(f"observation must have shape (17,), got {observation.shape}")
+        if observation.shape != (OBSERVATION_SIZE,):
+            raise ValueError(f"observation must have shape ({OBSERVATION_SIZE},), got {observation.shape}")
         start = time.perf_counter()
         t = self.time
         x = self.state_from_observation(observation, t)

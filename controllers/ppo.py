@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from shiplanding_env import Scenario
+from shiplanding_env.env import OBSERVATION_SIZE
 
 AGENT_FORMAT = "shiplanding-ppo-agent"
 AGENT_VERSION = 1
@@ -71,9 +72,9 @@ def load_agent(directory: str | Path):
     except Exception as err:  # SB3 raises many kinds for a damaged archive
         reason = f"{type(err).__name__}: {err}"
         raise _fail(model_path, f"cannot be loaded as a stable-baselines3 PPO model ({reason})") from None
-    if model.observation_space.shape != (17,) or model.action_space.shape != (4,):
+    if model.observation_space.shape != (OBSERVATION_SIZE,) or model.action_space.shape != (4,):
         raise _fail(model_path, f"spaces {model.observation_space.shape} -> {model.action_space.shape} do not match "
-                                "ShipLanding-v0 (17,) -> (4,)")
+                                f"ShipLanding-v0 ({OBSERVATION_SIZE},) -> (4,)")
     normalizer = None
     if metadata.get("normalized_observations", True):
         norm_path = directory / NORMALIZATION_FILE
@@ -85,8 +86,9 @@ def load_agent(directory: str | Path):
             _ = normalizer.obs_rms.mean, normalizer.obs_rms.var, normalizer.clip_obs, normalizer.epsilon
         except Exception as err:
             raise _fail(norm_path, f"not a VecNormalize file ({type(err).__name__}: {err})") from None
-        if np.shape(normalizer.obs_rms.mean) != (17,):
-            raise _fail(norm_path, f"statistics of shape {np.shape(normalizer.obs_rms.mean)}, expected (17,)")
+        if np.shape(normalizer.obs_rms.mean) != (OBSERVATION_SIZE,):
+            raise _fail(norm_path, f"statistics of shape {np.shape(normalizer.obs_rms.mean)}, "
+                                   f"expected ({OBSERVATION_SIZE},)")
     return model, normalizer, metadata
 
 
@@ -103,7 +105,8 @@ class PPOController:
         self.model, normalizer, self.metadata = load_agent(self.path)
         self.env_kwargs = dict(self.metadata.get("env_kwargs", {}))
         if normalizer is None:
-            self._mean, self._scale, self._clip = np.zeros(17), np.ones(17), np.inf
+            self._mean, self._scale = np.zeros(OBSERVATION_SIZE), np.ones(OBSERVATION_SIZE)
+            self._clip = np.inf
         else:
             rms = normalizer.obs_rms
             self._mean = np.asarray(rms.mean, dtype=np.float64)
@@ -122,7 +125,7 @@ class PPOController:
 
     def act(self, observation: np.ndarray) -> np.ndarray:
         observation = np.asarray(observation, dtype=np.float64)
-        if observation.shape != (17,):
-            raise ValueError(f"observation must have shape (17,), got {observation.shape}")
+        if observation.shape != (OBSERVATION_SIZE,):
+            raise ValueError(f"observation must have shape ({OBSERVATION_SIZE},), got {observation.shape}")
         action, _ = self.model.predict(self.normalize(observation), deterministic=True)
         return np.asarray(action, dtype=np.float64)

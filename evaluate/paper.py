@@ -4,7 +4,8 @@
 
 Writes ``fig5_vertical.png`` (quadrotor and deck heights, A_ref, maximum deck height),
 ``fig6_sgn_gamma.png`` (deck height and sgn(gamma)), ``fig7_thrust.png``,
-``fig8_torques.png`` and ``paper_figures.png`` (all four), and prints the landing figures.
+``fig8_torques.png``, ``paper_figures.png`` (all four) and ``env_render.png`` (the env's
+``rgb_array`` picture 3 s into the run), and prints the landing figures.
 """
 
 from __future__ import annotations
@@ -46,6 +47,25 @@ def _sgn_gamma(ax, ep: Episode, scenario: Scenario, controller: SwitchedNMPC) ->
     ax.legend(loc="upper right", fontsize=7)
 
 
+def save_render(out: Path, scenario: Scenario, at_time: float = 3.0) -> Path:
+    """The env's side view, ``at_time`` seconds into the NMPC run."""
+    import gymnasium as gym
+    from PIL import Image
+
+    env = gym.make("ShipLanding-v0", render_mode="rgb_array")
+    obs, _ = env.reset(options={"scenario": scenario})
+    controller = SwitchedNMPC()
+    controller.reset(scenario)
+    while env.unwrapped.time < at_time - 1e-9:
+        obs, _, terminated, truncated, _ = env.step(controller.act(obs))
+        if terminated or truncated:
+            break
+    path = out / "env_render.png"
+    Image.fromarray(env.render()).save(path)
+    env.close()
+    return path
+
+
 def make_figures(out: Path) -> dict:
     scenario = Scenario.paper()
     controller = SwitchedNMPC()
@@ -83,6 +103,7 @@ def make_figures(out: Path) -> dict:
     fig.tight_layout()
     fig.savefig(out / "paper_figures.png", dpi=100)
     plt.close(fig)
+    save_render(out, scenario)
     return {"landing": episode.landing, "termination_reason": episode.termination_reason, "switch_time": switch,
             "qp_failures": controller.qp_failures, "ipopt_failures": controller.ipopt_failures}
 

@@ -18,12 +18,13 @@ from shiplanding_env.scenario import Scenario, sample_paper_scenario
 OBSERVATION_NAMES = (
     "x_rel", "y_rel", "z_rel", "vx_rel", "vy_rel", "vz_rel", "roll", "pitch", "yaw",
     "p", "q", "r", "deck_heave", "deck_heave_rate", "time_to_peak", "encounter_period",
-    "wave_amplitude",
+    "wave_amplitude", "gear_clearance",
 )
+OBSERVATION_SIZE = len(OBSERVATION_NAMES)
 _OBS_LOW = np.array([-25, -25, -10, -20, -20, -25, -1.3, -1.3, -math.pi, -30, -30, -30,
-                     -3, -25, 0, 0, 0], dtype=np.float32)
+                     -3, -25, 0, 0, 0, -1], dtype=np.float32)
 _OBS_HIGH = np.array([25, 25, 25, 20, 20, 25, 1.3, 1.3, math.pi, 30, 30, 30,
-                      3, 25, 60, 60, 3], dtype=np.float32)
+                      3, 25, 60, 60, 3, 25], dtype=np.float32)
 
 MAX_HORIZONTAL_DISTANCE = 20.0
 MAX_ALTITUDE = 20.0
@@ -43,6 +44,8 @@ TIME_PENALTY = 0.01
 LANDING_BONUS = 10.0
 SUCCESS_BONUS = 10.0
 CRASH_PENALTY = 10.0
+WATER_PENALTY = 30.0
+"""Touching the sea off the deck: the costliest way to end (PPO swooped low over the wave crests)."""
 IMPACT_PENALTY = 5.0
 """Per m/s of |impact_velocity| (capped at 2 m/s), subtracted at touchdown on the pad."""
 PEAK_HEIGHT_PENALTY = 20.0
@@ -114,7 +117,7 @@ class ShipLandingEnv(gym.Env):
 
     ## Observation Space
 
-    ``Box(17,)``, float32. Relative quantities are quadrotor minus vessel/deck.
+    ``Box(18,)``, float32. Relative quantities are quadrotor minus vessel/deck.
 
     | Num | Observation                                   | Min   | Max  | Unit  |
     |-----|-----------------------------------------------|-------|------|-------|
@@ -130,6 +133,8 @@ class ShipLandingEnv(gym.Env):
     | 14  | time to the next deck peak                    | 0     | 60   | s     |
     | 15  | encounter period T_max (13)                   | 0     | 60   | s     |
     | 16  | wave amplitude A (crest above the mean deck)  | 0     | 3    | m     |
+    | 17  | landing-gear clearance above the deck or the  | -1    | 25   | m     |
+    |     | water beneath it (what an altimeter reads)    |       |      |       |
 
     Values are clipped to these bounds (only a terminal observation can reach them).
     ``env.unwrapped.state`` is the full 12-d inertial state and ``env.unwrapped.time``
@@ -143,7 +148,7 @@ class ShipLandingEnv(gym.Env):
     centroid above the deck crest, 0 below it), each step gives
     ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
     ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
-    the pad ``-10``; touching the water or leaving the flight envelope gives ``-10``.
+    the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.
 
     ## Starting State
 
@@ -326,7 +331,7 @@ class ShipLandingEnv(gym.Env):
             reward += landing_reward(landing)
         elif contact == sim.CONTACT_WATER:
             info["termination_reason"] = "water"
-            reward -= CRASH_PENALTY
+            reward -= WATER_PENALTY
         elif limit != sim.LIMIT_NONE:
             info["termination_reason"] = sim.LIMIT_REASONS[limit]
             reward -= CRASH_PENALTY

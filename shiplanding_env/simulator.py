@@ -28,7 +28,7 @@ CONTACT_NONE, CONTACT_DECK, CONTACT_WATER, INVALID_ACTION = 0, 1, 2, -1
 LIMIT_NONE, LIMIT_ARENA, LIMIT_SPEED, LIMIT_TILT, LIMIT_SPIN = 0, 1, 2, 3, 4
 LIMIT_REASONS = {LIMIT_ARENA: "arena", LIMIT_SPEED: "speed", LIMIT_TILT: "tilt", LIMIT_SPIN: "spin"}
 
-OBS_SIZE = 17
+OBS_SIZE = 18
 
 
 def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
@@ -236,7 +236,7 @@ def observe(x, t, sea, low, high, limits, obs):
         x[0] - vessel_x, x[1] - vessel_y, x[2] - (sea[SEA_DECK_OFFSET] + heave),
         x[3] - sea[SEA_VESSEL_VX], x[4] - sea[SEA_VESSEL_VY], x[5] - heave_rate,
         x[6], x[7], yaw, x[9], x[10], x[11],
-        heave, heave_rate, to_peak, sea[SEA_PERIOD], amplitude,
+        heave, heave_rate, to_peak, sea[SEA_PERIOD], amplitude, _exact_contact_gap(x, t, sea)[0],
     )
     for i in range(OBS_SIZE):
         obs[i] = min(max(values[i], low[i]), high[i])

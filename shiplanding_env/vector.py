@@ -23,7 +23,15 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from shiplanding_env import simulator as sim
-from shiplanding_env.env import _OBS_HIGH, _OBS_LOW, CRASH_PENALTY, TIME_PENALTY, ShipLandingEnv, landing_reward
+from shiplanding_env.env import (
+    _OBS_HIGH,
+    _OBS_LOW,
+    CRASH_PENALTY,
+    TIME_PENALTY,
+    WATER_PENALTY,
+    ShipLandingEnv,
+    landing_reward,
+)
 from shiplanding_env.landing import landing_report
 from shiplanding_env.scenario import PAPER_SAMPLE_SIZE, Scenario, paper_scenario_from_uniforms
 
@@ -185,7 +193,8 @@ class ShipLandingVectorEnv(VectorEnv):
         reasons[ended[contacts == sim.CONTACT_WATER]] = "water"
         touchdowns = ended[contacts == sim.CONTACT_DECK]
         reasons[touchdowns] = "touchdown"
-        rewards[ended[contacts != sim.CONTACT_DECK]] -= CRASH_PENALTY
+        rewards[ended[(contacts != sim.CONTACT_DECK) & (contacts != sim.CONTACT_WATER)]] -= CRASH_PENALTY
+        rewards[ended[contacts == sim.CONTACT_WATER]] -= WATER_PENALTY
         landing_rows: dict[int, dict] = {}
         for i in touchdowns:
             landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)),

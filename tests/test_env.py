@@ -50,8 +50,8 @@ def test_normalized_actions_map_onto_the_physical_box():
 def test_registered_with_time_limit(env):
     assert env.spec.id == "ShipLanding-v0"
     assert env.spec.max_episode_steps == shiplanding_env.MAX_EPISODE_STEPS == 300
-    assert env.observation_space.dtype == np.float32 and env.observation_space.shape == (17,)
-    assert env.action_space.shape == (4,) and len(OBSERVATION_NAMES) == 17
+    assert env.observation_space.dtype == np.float32 and env.observation_space.shape == (18,)
+    assert env.action_space.shape == (4,) and len(OBSERVATION_NAMES) == 18
     assert set(env.metadata["render_modes"]) == {"human", "rgb_array"}
 
 
@@ -59,7 +59,7 @@ def test_make_without_import_uses_module_prefix():
     code = ("import gymnasium as g; e = g.make('shiplanding_env:ShipLanding-v0'); "
             "o, _ = e.reset(seed=1); print(o.shape)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "(17,)"
+    assert out.stdout.strip() == "(18,)"
 
 
 def test_time_limit_truncates(env):
@@ -76,9 +76,14 @@ def test_observation_layout_matches_state():
                        quad_attitude=(0.1, -0.05, 4.0))
     obs, _ = env.reset(options={"scenario": s})
     deck = s.deck
+    from shiplanding_env.dynamics import rotation_matrix
+
+    gear = np.array([1.0, -2.0, 3.0]) - 0.1 * rotation_matrix(0.1, -0.05, 4.0)[:, 2]
+    assert math.hypot(*gear[:2]) > s.deck_radius  # over the water
+    clearance = gear[2] - s.wave.height(gear[0], gear[1], 0.0)
     expected = [1.0, -2.0, 3.0 - deck.height(0), 0.2 - 0.5, 0.1, -0.3 - deck.heave_rate(0),
                 0.1, -0.05, 4.0 - 2 * math.pi, 0, 0, 0, deck.heave(0), deck.heave_rate(0),
-                deck.time_to_next_peak(0), deck.encounter_period, 0.5]
+                deck.time_to_next_peak(0), deck.encounter_period, 0.5, clearance]
     np.testing.assert_allclose(obs, expected, atol=1e-6)
     assert obs.dtype == np.float32 and env.observation_space.contains(obs)
 

@@ -140,7 +140,7 @@ def test_registry_and_bad_arguments():
         SwitchedNMPC(touchdown_margin=-1)
     c = controllers.make("nmpc")
     with pytest.raises(RuntimeError, match="reset"):
-        c.act(np.zeros(17))
+        c.act(np.zeros(18))
     c.reset(Scenario.paper())
     with pytest.raises(ValueError, match="shape"):
         c.act(np.zeros(5))
