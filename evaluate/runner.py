@@ -5,6 +5,23 @@ interrupted run keeps them); ``--resume`` skips the rows already there. When all
 the file is rewritten sorted by (controller, episode), so the same flags give the same
 file. Wall-clock figures (solve times) go to ``timings.csv``, which naturally differs
 from run to run.
+
+``episodes.csv`` columns (SI units; landing figures empty when the deck was not touched):
+
+* ``controller``, ``suite``, ``seed`` (suite seed), ``episode`` (index in the suite);
+* ``termination_reason`` (touchdown, water, arena, speed, tilt, spin, time_limit),
+  ``success``, ``touched_deck``, ``on_pad``;
+* ``peak_time_error`` [s], ``peak_height_error`` [m], ``impact_velocity`` [m/s, signed,
+  negative = closing], ``horizontal_speed`` [m/s], ``offset`` [m], ``tilt`` [rad]: the
+  env's ``info["landing"]``;
+* ``time_to_land`` [s], ``control_effort`` [s] (see :func:`evaluate.metrics.control_effort`),
+  ``steps``, ``qp_failures``, ``ipopt_failures`` (NMPC solver fallbacks in the episode);
+* the scenario: ``amplitude`` [m], ``wavenumber`` [rad/m], ``wave_direction_deg``,
+  ``vessel_speed`` [m/s], ``vessel_heading_deg``, ``encounter_period`` [s], ``phase``
+  [rad], ``peak_deck_speed`` [m/s].
+
+``timings.csv``: ``episode_wall_s`` and, for the NMPC, the median and max per-sample solve
+time (feedback + preparation) and feedback time in ms, cold-start sample excluded.
 """
 
 from __future__ import annotations

@@ -29,6 +29,8 @@ LIMIT_NONE, LIMIT_ARENA, LIMIT_SPEED, LIMIT_TILT, LIMIT_SPIN = 0, 1, 2, 3, 4
 LIMIT_REASONS = {LIMIT_ARENA: "arena", LIMIT_SPEED: "speed", LIMIT_TILT: "tilt", LIMIT_SPIN: "spin"}
 
 OBS_SIZE = 18
+WATER_CLEARANCE = 0.5
+"""Gear clearance over the water below which the shaping potential starts to fall, m."""
 
 
 def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
@@ -215,8 +217,9 @@ def observe(x, t, sea, low, high, limits, obs):
     """Fill the float32 observation; return ``(limit, potential)``.
 
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
-    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)`` with
-    ``h_crest`` the centroid's height above the deck crest (0 below it).
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 l_water)``
+    with ``h_crest`` the centroid's height above the deck crest (0 below it) and ``l_water``
+    how far the gear's clearance over the water is below WATER_CLEARANCE (0 over the deck).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
@@ -232,11 +235,12 @@ def observe(x, t, sea, low, high, limits, obs):
     two_pi = 2.0 * math.pi
     to_peak = (((-sign * theta) % two_pi) + two_pi) % two_pi / abs(rate)
     yaw = (x[8] + math.pi) % two_pi - math.pi
+    clearance, surface = _exact_contact_gap(x, t, sea)
     values = (
         x[0] - vessel_x, x[1] - vessel_y, x[2] - (sea[SEA_DECK_OFFSET] + heave),
         x[3] - sea[SEA_VESSEL_VX], x[4] - sea[SEA_VESSEL_VY], x[5] - heave_rate,
         x[6], x[7], yaw, x[9], x[10], x[11],
-        heave, heave_rate, to_peak, sea[SEA_PERIOD], amplitude, _exact_contact_gap(x, t, sea)[0],
+        heave, heave_rate, to_peak, sea[SEA_PERIOD], amplitude, clearance,
     )
     for i in range(OBS_SIZE):
         obs[i] = min(max(values[i], low[i]), high[i])
@@ -251,8 +255,9 @@ def observe(x, t, sea, low, high, limits, obs):
         limit = LIMIT_SPIN
     tilt = math.acos(min(1.0, max(-1.0, math.cos(x[6]) * math.cos(x[7]))))
     above_crest = max(x[2] - (sea[SEA_DECK_OFFSET] + amplitude), 0.0)
+    low_over_water = max(WATER_CLEARANCE - clearance, 0.0) if surface == CONTACT_WATER else 0.0
     potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
-                  + 0.5 * tilt + 0.5 * above_crest)
+                  + 0.5 * tilt + 0.5 * above_crest + 2.0 * low_over_water)
     return limit, potential
 
 

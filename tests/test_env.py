@@ -293,3 +293,13 @@ def test_attitude_mode_hovers_at_zero_and_tracks_commands():
     assert env.state[3] > 0.5
     with pytest.raises(ValueError, match="action_mode"):
         make_raw_env(action_mode="rates")
+
+
+def test_human_render_runs_headless(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = make_raw_env(render_mode="human")
+    env.reset(seed=0)
+    _, _, _, _, _ = env.step(HOVER)
+    assert env._renderer.window is not None  # a window was opened and drawn into
+    assert env.render() is None
+    env.close()
