@@ -1,28 +1,37 @@
 """Every benchmark of the project in one run: ``python -m bench`` (about 5 minutes).
 
 Prints one table (figure, value, in-run baseline, ratio) and writes ``bench/results.json``.
-Run it on an otherwise idle machine; figures are medians of repeated runs.
+Each benchmark runs in its own interpreter. Run it on an otherwise idle machine; figures
+are medians of repeated runs.
 """
 
 from __future__ import annotations
 
 import json
 import platform
+import subprocess
+import sys
 import time
 from pathlib import Path
 
-from bench import env_step, evaluate_speed, nmpc_solve, ppo_train, vector_step
-
 RESULTS = Path(__file__).with_name("results.json")
+
+
+def isolated(module: str) -> dict:
+    """``bench.<module>.run()`` in a fresh interpreter, so no benchmark's threads or caches
+    (numba's OpenMP pool, torch's) slow down the next one."""
+    code = f"import json; from bench import {module}; print(json.dumps({module}.run()))"
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
     started = time.strftime("%Y-%m-%d %H:%M")
     results = {"date": started, "machine": f"{platform.machine()}, {platform.python_version()}",
-               "env_step": env_step.run(), "vector_step": vector_step.run(), "nmpc_solve": nmpc_solve.run(),
-               "ppo_train": ppo_train.run(), "evaluate": evaluate_speed.run()}
+               **{name: isolated(name) for name in ("env_step", "vector_step", "nmpc_solve", "ppo_train",
+                                                    "evaluate_speed")}}
     RESULTS.write_text(json.dumps(results, indent=2, default=str))
-    e, v, n, p, ev = (results[k] for k in ("env_step", "vector_step", "nmpc_solve", "ppo_train", "evaluate"))
+    e, v, n, p, ev = (results[k] for k in ("env_step", "vector_step", "nmpc_solve", "ppo_train", "evaluate_speed"))
     rows = [
         ("single env step() (gym.make, random actions)", f"{e['env_step_per_s']:,.0f} steps/s",
          f"plain numpy {e['numpy_baseline_step_per_s']:,.0f} steps/s", e["speedup_vs_numpy"]),

@@ -143,10 +143,9 @@ class ShipLandingEnv(gym.Env):
     ## Rewards
 
     Shaped for learning; it is *not* the evaluation metric (see ``info["landing"]``).
-    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 l_water)``
+    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)``
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
-    centroid above the deck crest, 0 below it, ``l_water = max(0.5 - clearance, 0)`` while
-    the landing gear is over the water, 0 over the deck), each step gives
+    centroid above the deck crest, 0 below it), each step gives
     ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
     ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
     the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.

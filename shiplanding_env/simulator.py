@@ -17,7 +17,7 @@ from shiplanding_env.dynamics import STATE_SIZE, state_derivative
 from shiplanding_env.params import GRAVITY, QuadrotorParams
 from shiplanding_env.scenario import Scenario
 
-_derivative = numba.njit(cache=True, inline="always")(state_derivative)
+_derivative = numba.njit(cache=True, inline="always", error_model="numpy")(state_derivative)
 
 # Layout of the sea/vessel array handed to the compiled code.
 (SEA_KX, SEA_KY, SEA_AMPLITUDE, SEA_OMEGA, SEA_PHASE, SEA_VESSEL_X0, SEA_VESSEL_Y0,
@@ -29,8 +29,6 @@ LIMIT_NONE, LIMIT_ARENA, LIMIT_SPEED, LIMIT_TILT, LIMIT_SPIN = 0, 1, 2, 3, 4
 LIMIT_REASONS = {LIMIT_ARENA: "arena", LIMIT_SPEED: "speed", LIMIT_TILT: "tilt", LIMIT_SPIN: "spin"}
 
 OBS_SIZE = 18
-WATER_CLEARANCE = 0.5
-"""Gear clearance over the water below which the shaping potential starts to fall, m."""
 
 
 def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
@@ -54,7 +52,7 @@ WORK_SIZE = 64
 """Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing)."""
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _rk4(x, u, c, h, out, tmp):
     k1 = _derivative(x, u, c)
     for i in range(STATE_SIZE):
@@ -70,7 +68,7 @@ def _rk4(x, u, c, h, out, tmp):
         out[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _contact_gap(x, t, sea):
     """Height of the landing gear above the surface under it, and which surface that is.
 
@@ -84,7 +82,7 @@ def _contact_gap(x, t, sea):
     return _exact_contact_gap(x, t, sea)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _exact_contact_gap(x, t, sea):
     """Height of the landing gear point above the deck or water under it."""
     gear = sea[SEA_GEAR_HEIGHT]
@@ -105,7 +103,7 @@ def _exact_contact_gap(x, t, sea):
     return gz - surface, CONTACT_WATER
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied, ws):
     """Map the requested input to squared rotor speeds, clip them, map back (eq. (3)); ``ws`` is scratch (4)."""
     for i in range(4):
@@ -123,7 +121,7 @@ def saturate_input(action, mix, mix_inv, w_lo, w_hi, applied, ws):
 MODE_TORQUES, MODE_ATTITUDE = 0, 1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _attitude_loop(x, command, gains, c, out):
     """Inner loop of the attitude action mode: thrust and torques from the command.
 
@@ -137,7 +135,7 @@ def _attitude_loop(x, command, gains, c, out):
     out[3] = izz * gains[2] * (command[3] - x[11])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h, mode, gains, work):
     """Integrate one control period in place.
 
@@ -182,7 +180,7 @@ def advance(x, t, action, applied, c, mix, mix_inv, w_lo, w_hi, sea, substeps, h
     return CONTACT_NONE, t + substeps * h
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _locate_contact(x, t0, u, c, h, sea, gap_end, x_try, tmp):
     """Smallest ``tau`` in (0, h] with zero gear gap (Illinois regula falsi on an RK4 step)."""
     a, b = 0.0, h
@@ -212,14 +210,13 @@ def _locate_contact(x, t0, u, c, h, sea, gap_end, x_try, tmp):
     return b
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def observe(x, t, sea, low, high, limits, obs):
     """Fill the float32 observation; return ``(limit, potential)``.
 
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
-    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 l_water)``
-    with ``h_crest`` the centroid's height above the deck crest (0 below it) and ``l_water``
-    how far the gear's clearance over the water is below WATER_CLEARANCE (0 over the deck).
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)`` with
+    ``h_crest`` the centroid's height above the deck crest (0 below it).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
@@ -235,7 +232,7 @@ def observe(x, t, sea, low, high, limits, obs):
     two_pi = 2.0 * math.pi
     to_peak = (((-sign * theta) % two_pi) + two_pi) % two_pi / abs(rate)
     yaw = (x[8] + math.pi) % two_pi - math.pi
-    clearance, surface = _exact_contact_gap(x, t, sea)
+    clearance, _ = _exact_contact_gap(x, t, sea)
     values = (
         x[0] - vessel_x, x[1] - vessel_y, x[2] - (sea[SEA_DECK_OFFSET] + heave),
         x[3] - sea[SEA_VESSEL_VX], x[4] - sea[SEA_VESSEL_VY], x[5] - heave_rate,
@@ -255,16 +252,15 @@ def observe(x, t, sea, low, high, limits, obs):
         limit = LIMIT_SPIN
     tilt = math.acos(min(1.0, max(-1.0, math.cos(x[6]) * math.cos(x[7]))))
     above_crest = max(x[2] - (sea[SEA_DECK_OFFSET] + amplitude), 0.0)
-    low_over_water = max(WATER_CLEARANCE - clearance, 0.0) if surface == CONTACT_WATER else 0.0
     potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
-                  + 0.5 * tilt + 0.5 * above_crest + 2.0 * low_over_water)
+                  + 0.5 * tilt + 0.5 * above_crest)
     return limit, potential
 
 
 # --- batched kernels for the native vector env ---------------------------------------------------
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def paper_scenario_arrays(u, template, sea, state):
     """Sea array and initial state of ``paper_scenario_from_uniforms(u)``, compiled.
 
@@ -297,33 +293,58 @@ def paper_scenario_arrays(u, template, sea, state):
     state[8] = (math.pi / 6) * (2.0 * u[11] - 1.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
+def _reset_env(i, u, template, states, times, seas, low, high, limits, obs, potentials):
+    paper_scenario_arrays(u, template, seas[i], states[i])
+    times[i] = 0.0
+    _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
+
+
+@numba.njit(cache=True, error_model="numpy")
 def batch_reset(indices, uniforms, template, states, times, seas, low, high, limits, obs, potentials):
     """Start a paper-distribution episode in each env of ``indices`` from its row of ``uniforms``."""
     for j in range(indices.shape[0]):
-        i = indices[j]
-        paper_scenario_arrays(uniforms[j], template, seas[i], states[i])
-        times[i] = 0.0
-        _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
+        _reset_env(indices[j], uniforms[j], template, states, times, seas, low, high, limits, obs, potentials)
 
 
-def _batch_advance(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
-                   low, high, limits, obs, potentials, rewards, contacts, limit_codes, active, time_penalty, work):
-    """``advance`` + ``observe`` for every active env; shaping reward into ``rewards``."""
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def batch_reset_parallel(indices, uniforms, template, states, times, seas, low, high, limits, obs, potentials):
+    """``batch_reset`` over numba threads, for many envs at once."""
+    for j in numba.prange(indices.shape[0]):
+        _reset_env(indices[j], uniforms[j], template, states, times, seas, low, high, limits, obs, potentials)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
+                 low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work):
+    """``advance`` + ``observe`` for env ``i``; shaping reward into ``rewards[i]``."""
+    contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
+                         substeps, h, mode, gains, work[i])
+    contacts[i] = contact
+    times[i] = t
+    limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
+    limit_codes[i] = limit
+    rewards[i] = potential - potentials[i] - time_penalty
+    potentials[i] = potential
+
+
+# Two entry points with their own names (numba caches compiled code by function name).
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def batch_advance(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
+                  low, high, limits, obs, potentials, rewards, contacts, limit_codes, active, time_penalty, work):
+    """Every active env, in parallel over numba threads: for large batches."""
     for i in numba.prange(states.shape[0]):
-        if not active[i]:
-            continue
-        contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
-                             substeps, h, mode, gains, work[i])
-        contacts[i] = contact
-        times[i] = t
-        limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
-        limit_codes[i] = limit
-        rewards[i] = potential - potentials[i] - time_penalty
-        potentials[i] = potential
+        if active[i]:
+            _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
+                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work)
 
 
-batch_advance = numba.njit(cache=True, parallel=True)(_batch_advance)
-"""Parallel over envs (numba threads): for large batches."""
-batch_advance_serial = numba.njit(cache=True)(_batch_advance)
-"""One thread: for small batches, where starting threads costs more than it saves."""
+@numba.njit(cache=True, error_model="numpy")
+def batch_advance_serial(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
+                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, active,
+                         time_penalty, work):
+    """Every active env on one thread: for small batches, where starting threads costs more than it saves."""
+    for i in range(states.shape[0]):
+        if active[i]:
+            _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
+                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work)

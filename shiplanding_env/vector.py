@@ -114,8 +114,9 @@ class ShipLandingVectorEnv(VectorEnv):
         self._uniforms[indices] = self._buffer[indices, self._cursor[indices]]
         self._cursor[indices] += 1
         single = self._single
-        sim.batch_reset(indices, self._uniforms[indices], self._template, self.states, self.times, self._seas,
-                        _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials)
+        reset = sim.batch_reset_parallel if len(indices) >= PARALLEL_THRESHOLD else sim.batch_reset
+        reset(indices, self._uniforms[indices], self._template, self.states, self.times, self._seas,
+              _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials)
         self._steps[indices] = 0
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):

@@ -160,7 +160,7 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
     (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
     metadata = {"env_id": config.env_id, "env_kwargs": dict(config.env_kwargs), "seed": config.seed,
                 "config": config.to_dict(),
-                "command": command or " ".join(shlex.quote(a) for a in sys.argv)}
+                "command": command or "shiplanding-train " + " ".join(shlex.quote(a) for a in sys.argv[1:])}
     venv = make_training_env(config, config.seed)
     if resume is not None:
         model, _, _ = load_agent(resume)
