@@ -26,6 +26,7 @@ from shiplanding_env import simulator as sim
 from shiplanding_env.env import (
     _OBS_HIGH,
     _OBS_LOW,
+    ATTITUDE_GAINS,
     CRASH_PENALTY,
     TIME_PENALTY,
     WATER_PENALTY,
@@ -158,11 +159,10 @@ class ShipLandingVectorEnv(VectorEnv):
         self._contacts[:] = 0
         self._limit_codes[:] = 0
         kernel = sim.batch_advance if self.num_envs >= PARALLEL_THRESHOLD else sim.batch_advance_serial
-        kernel(self.states, self.times, actions, self._applied, single._constants, single._mix,
-                          single._mix_inv, single._w_lo, single._w_hi, self._seas, single.substeps, single._h,
-                          single._mode, sim_gains(), _OBS_LOW, _OBS_HIGH, single._limits, self._obs,
-                          self._potentials, self._rewards, self._contacts, self._limit_codes, active, TIME_PENALTY,
-                          self._work)
+        kernel(self.states, self.times, actions, self._applied, single._constants, single._mix, single._mix_inv,
+               single._w_lo, single._w_hi, self._seas, single.substeps, single._h, single._mode, ATTITUDE_GAINS,
+               _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials, self._rewards, self._contacts,
+               self._limit_codes, active, TIME_PENALTY, self._work)
         self._steps[active] += 1
         terminated = active & ((self._contacts != sim.CONTACT_NONE) | (self._limit_codes != sim.LIMIT_NONE))
         truncated = active & (self._steps >= self.max_episode_steps)
@@ -218,8 +218,3 @@ class ShipLandingVectorEnv(VectorEnv):
             infos["_landing"] = landed
         return infos
 
-
-def sim_gains() -> np.ndarray:
-    from shiplanding_env.env import ATTITUDE_GAINS
-
-    return ATTITUDE_GAINS
