@@ -12,29 +12,14 @@ from __future__ import annotations
 
 import argparse
 
-import gymnasium as gym
 import numpy as np
 
-import shiplanding_env  # noqa: F401
 from controllers.nmpc import SwitchedNMPC
+from controllers.rollout import run_episode
 from shiplanding_env import Scenario
 
 
-def closed_loop(controller: SwitchedNMPC, scenario: Scenario) -> tuple[dict, list]:
-    env = gym.make("ShipLanding-v0")
-    obs, _ = env.reset(options={"scenario": scenario})
-    controller.reset(scenario)
-    info = {}
-    while True:
-        obs, _, terminated, truncated, info = env.step(controller.act(obs))
-        if terminated or truncated:
-            break
-    env.close()
-    return info, list(controller.history)
-
-
-def summarise(samples: list, skip_first: bool) -> dict:
-    samples = samples[1:] if skip_first else samples  # the first sample is a cold IPOPT solve
+def summarise(samples: list) -> dict:
     total = np.array([s.solve_time for s in samples]) * 1e3
     feedback = np.array([s.feedback_time for s in samples]) * 1e3
     return {
@@ -51,15 +36,16 @@ def run(repeats: int = 5) -> dict:
     results = {}
     for solver in ("rti", "ipopt"):
         controller = SwitchedNMPC(solver=solver)
-        closed_loop(controller, scenario)  # warm-up
-        samples, landings = [], []
+        run_episode(controller, scenario)  # warm-up
+        samples, landings, qp_failures = [], [], 0
         for _ in range(repeats):
-            info, history = closed_loop(controller, scenario)
-            samples += history[1:] if solver == "rti" else history
-            landings.append(info.get("landing", {}))
-        results[solver] = summarise(samples, skip_first=False)
+            landings.append(run_episode(controller, scenario).landing or {})
+            # RTI's first sample is the cold IPOPT start; it is counted in IPOPT's row.
+            samples += controller.history[1:] if solver == "rti" else controller.history
+            qp_failures += controller.qp_failures
+        results[solver] = summarise(samples)
         results[solver]["success"] = float(np.mean([bool(l.get("success")) for l in landings]))
-        results[solver]["qp_failures"] = controller.qp_failures
+        results[solver]["qp_failures"] = qp_failures
     results["median_speedup"] = results["ipopt"]["total_median_ms"] / results["rti"]["total_median_ms"]
     return results
 

@@ -60,9 +60,6 @@ class OCPLayout:
         """(N+1, 12) predicted quadrotor states."""
         return np.stack([z[self.state_slice(k)][:NX] for k in range(self.horizon + 1)])
 
-    def inputs(self, z: np.ndarray) -> np.ndarray:
-        """(N, 4) normalised squared rotor speeds."""
-        return np.stack([z[self.input_slice(k)] for k in range(self.horizon)])
 
 
 class LandingOCP:
@@ -143,7 +140,6 @@ class LandingOCP:
                                      [hessian, ca.substitute(gradient, z, ca.DM.zeros(n))],
                                      ["ref_b", "ref_a", "xi"], ["H", "g"])
         self.dynamics_data = self._dynamics_data_function(codegen)
-        self.cost_function = ca.Function("cost", [z, ref_b, ref_a, xi], [cost])
 
         lbz = np.full(n, -np.inf)
         ubz = np.full(n, np.inf)
@@ -166,7 +162,6 @@ class LandingOCP:
             "ipopt.max_iter": 200, "ipopt.tol": 1e-8, "error_on_fail": False,
             "ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-3,
         })
-        self.n_gap = gap.shape[0]
 
     def _dynamics_data_function(self, codegen: bool) -> ca.Function:
         """``z_bar -> (A, b)``: the shooting gaps linearised at ``z_bar`` as ``A z = b``.

@@ -57,6 +57,22 @@ def episode_figures(episode: Episode, params: QuadrotorParams, control_period: f
     return row
 
 
+def landing_summary(episodes: list[Episode]) -> dict:
+    """Success rate and median |figure| over the touchdowns of ``episodes`` (nan without any)."""
+    touched = [e.landing for e in episodes if e.landing is not None]
+
+    def median_abs(key: str) -> float:
+        return float(np.median([abs(l[key]) for l in touched])) if touched else math.nan
+
+    return {
+        "episodes": len(episodes),
+        "success_rate": float(np.mean([bool(e.landing and e.landing["success"]) for e in episodes])),
+        "median_abs_peak_height_error": median_abs("peak_height_error"),
+        "median_abs_impact_velocity": median_abs("impact_velocity"),
+        "median_abs_peak_time_error": median_abs("peak_time_error"),
+    }
+
+
 def recompute_landing(times: np.ndarray, states: np.ndarray, scenario: Scenario, params: QuadrotorParams) -> dict:
     """Landing figures from a saved trajectory whose last sample is the touchdown."""
     return landing_report(np.asarray(states)[-1], float(np.asarray(times)[-1]), scenario, params)

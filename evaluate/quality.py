@@ -14,11 +14,11 @@ from __future__ import annotations
 import argparse
 
 import gymnasium as gym
-import numpy as np
 
 import controllers
 import shiplanding_env  # noqa: F401
 from controllers.rollout import run_episode
+from evaluate.metrics import landing_summary
 from shiplanding_env import Scenario
 
 
@@ -31,19 +31,6 @@ def seeded_scenarios(count: int, first_seed: int = 0) -> list[Scenario]:
         scenarios.append(env.unwrapped.scenario)
     env.close()
     return scenarios
-
-
-def summary(episodes) -> dict:
-    landings = [e.landing for e in episodes]
-    touched = [l for l in landings if l is not None]
-    pick = lambda key: np.array([abs(l[key]) for l in touched])  # noqa: E731
-    return {
-        "episodes": len(episodes),
-        "success_rate": float(np.mean([bool(l and l["success"]) for l in landings])),
-        "median_abs_peak_height_error": float(np.median(pick("peak_height_error"))) if touched else float("nan"),
-        "median_abs_impact_velocity": float(np.median(pick("impact_velocity"))) if touched else float("nan"),
-        "median_abs_peak_time_error": float(np.median(pick("peak_time_error"))) if touched else float("nan"),
-    }
 
 
 def main(argv=None) -> None:
@@ -65,7 +52,7 @@ def main(argv=None) -> None:
             episodes.append(run_episode(controller, scenario))
             qp_fail += getattr(controller, "qp_failures", 0)
             ipopt_fail += getattr(controller, "ipopt_failures", 0)
-        rows.append((label, summary(episodes), qp_fail, ipopt_fail))
+        rows.append((label, landing_summary(episodes), qp_fail, ipopt_fail))
     print(f"controller {args.controller!r}, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}")
     print(f"{'set':<16}{'success':>9}{'med |dh| m':>12}{'med |v_imp| m/s':>17}{'med |dt| s':>12}"
           f"{'QP fail':>9}{'IPOPT fail':>12}")

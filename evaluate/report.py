@@ -84,6 +84,13 @@ def markdown_table(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_distributions(rows: list[dict], controllers: list[str], out: Path) -> Path:
     keys = ("peak_height_error", "abs_peak_time_error", "abs_impact_velocity")
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
@@ -101,11 +108,7 @@ def plot_distributions(rows: list[dict], controllers: list[str], out: Path) -> P
         ax.set_title(SUMMARY_FIGURES[key], fontsize=9)
         ax.grid(alpha=0.3)
     fig.suptitle("Touchdown figures per controller (episodes that touched the deck)", fontsize=10)
-    fig.tight_layout()
-    path = out / "distributions.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "distributions.png")
 
 
 def plot_example_trajectories(episodes: dict, scenario, out: Path) -> Path:
@@ -124,11 +127,7 @@ def plot_example_trajectories(episodes: dict, scenario, out: Path) -> Path:
     ax.set_title("The same scenario for every controller (dots: touchdown)", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    path = out / "trajectories.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "trajectories.png")
 
 
 def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Path) -> Path:
@@ -152,11 +151,7 @@ def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Pat
     axes[0].set_ylim(-5, 105)
     axes[-1].legend(fontsize=8)
     fig.suptitle("Success by scenario parameter (quintile bins)", fontsize=10)
-    fig.tight_layout()
-    path = out / "success_by_parameter.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "success_by_parameter.png")
 
 
 def write_report(out: Path, summary: dict, run_info: dict, figures: list[Path]) -> Path:

@@ -28,6 +28,7 @@ import numpy as np
 import shiplanding_env  # noqa: F401
 from controllers.ppo import PPOController, load_agent, save_agent
 from controllers.rollout import run_episode
+from evaluate.metrics import landing_summary
 from shiplanding_env import Scenario
 from train.config import TrainConfig
 
@@ -91,14 +92,10 @@ def evaluate_agent(folder: Path, scenarios: list[Scenario]) -> dict:
     """Success rate and landing figures of the agent saved in ``folder``."""
     controller = PPOController(folder)
     episodes = [run_episode(controller, s) for s in scenarios]
-    landings = [e.landing for e in episodes if e.landing]
-    med = lambda key: float(np.median([abs(l[key]) for l in landings])) if landings else float("nan")  # noqa: E731
-    return {
-        "success_rate": float(np.mean([bool(e.landing and e.landing["success"]) for e in episodes])),
-        "median_abs_impact_velocity": med("impact_velocity"),
-        "median_abs_peak_height_error": med("peak_height_error"),
-        "mean_return": float(np.mean([e.rewards.sum() for e in episodes])),
-    }
+    summary = landing_summary(episodes)
+    result = {key: summary[key] for key in CURVE_FIELDS if key in summary}
+    result["mean_return"] = float(np.mean([e.rewards.sum() for e in episodes]))
+    return result
 
 
 def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time: float):
