@@ -294,57 +294,88 @@ def paper_scenario_arrays(u, template, sea, state):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _reset_env(i, u, template, states, times, seas, low, high, limits, obs, potentials):
-    paper_scenario_arrays(u, template, seas[i], states[i])
+def _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs, potentials,
+                 steps):
+    """Start env ``i``'s next paper-distribution episode from its next row of pre-drawn uniforms.
+
+    ``draws[i]`` holds uniforms drawn ahead from env ``i``'s generator and ``cursors[i]`` the
+    next unused row (the caller refills before a row runs out); the row used is kept in
+    ``uniforms[i]`` so the episode's Scenario can be rebuilt.
+    """
+    uniforms[i] = draws[i, cursors[i]]
+    cursors[i] += 1
+    steps[i] = 0
+    paper_scenario_arrays(uniforms[i], template, seas[i], states[i])
     times[i] = 0.0
     _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
 
 
-@numba.njit(cache=True, error_model="numpy")
-def batch_reset(indices, uniforms, template, states, times, seas, low, high, limits, obs, potentials):
-    """Start a paper-distribution episode in each env of ``indices`` from its row of ``uniforms``."""
-    for j in range(indices.shape[0]):
-        _reset_env(indices[j], uniforms[j], template, states, times, seas, low, high, limits, obs, potentials)
-
-
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def batch_reset_parallel(indices, uniforms, template, states, times, seas, low, high, limits, obs, potentials):
-    """``batch_reset`` over numba threads, for many envs at once."""
+def batch_reset(indices, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                potentials, steps):
+    """Restart every env of ``indices`` (see ``_restart_env``), over numba threads."""
     for j in numba.prange(indices.shape[0]):
-        _reset_env(indices[j], uniforms[j], template, states, times, seas, low, high, limits, obs, potentials)
+        _restart_env(indices[j], draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                     potentials, steps)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
-                 low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work):
-    """``advance`` + ``observe`` for env ``i``; shaping reward into ``rewards[i]``."""
+def batch_reset_serial(indices, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                       potentials, steps):
+    """``batch_reset`` on one thread."""
+    for j in range(indices.shape[0]):
+        _restart_env(indices[j], draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                     potentials, steps)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
+              w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
+              limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
+    """Env ``i``'s part of a vector step: restart it (a next-step autoreset) or advance and observe it.
+
+    The shaping reward goes into ``rewards[i]``; the end-of-episode terms are the caller's.
+    """
+    contacts[i] = CONTACT_NONE
+    limit_codes[i] = LIMIT_NONE
+    if restart[i]:
+        _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                     potentials, steps)
+        rewards[i] = 0.0
+        terminated[i] = False
+        truncated[i] = False
+        return
     contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
                          substeps, h, mode, gains, work[i])
-    contacts[i] = contact
     times[i] = t
     limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
+    contacts[i] = contact
     limit_codes[i] = limit
     rewards[i] = potential - potentials[i] - time_penalty
     potentials[i] = potential
+    steps[i] += 1
+    terminated[i] = contact != CONTACT_NONE or limit != LIMIT_NONE
+    truncated[i] = steps[i] >= max_steps
 
 
 # Two entry points with their own names (numba caches compiled code by function name).
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def batch_advance(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains,
-                  low, high, limits, obs, potentials, rewards, contacts, limit_codes, active, time_penalty, work):
-    """Every active env, in parallel over numba threads: for large batches."""
+def batch_step(restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
+               w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
+               limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
+    """Every env in one parallel region over numba threads (restarts included): for large batches."""
     for i in numba.prange(states.shape[0]):
-        if active[i]:
-            _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
-                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work)
+        _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
+                  w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
+                  limit_codes, steps, max_steps, terminated, truncated, time_penalty, work)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def batch_advance_serial(states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
-                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, active,
-                         time_penalty, work):
-    """Every active env on one thread: for small batches, where starting threads costs more than it saves."""
+def batch_step_serial(restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix,
+                      mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials,
+                      rewards, contacts, limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
+    """Every env on one thread: for small batches, where starting threads costs more than it saves."""
     for i in range(states.shape[0]):
-        if active[i]:
-            _advance_env(i, states, times, actions, applied, c, mix, mix_inv, w_lo, w_hi, seas, substeps, h, mode,
-                         gains, low, high, limits, obs, potentials, rewards, contacts, limit_codes, time_penalty, work)
+        _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
+                  w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
+                  limit_codes, steps, max_steps, terminated, truncated, time_penalty, work)

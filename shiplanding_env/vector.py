@@ -96,10 +96,15 @@ class ShipLandingVectorEnv(VectorEnv):
         self._contacts = np.zeros(n, dtype=np.int64)
         self._limit_codes = np.zeros(n, dtype=np.int64)
         self._steps = np.zeros(n, dtype=np.int64)
+        self._terminated = np.zeros(n, dtype=bool)
+        self._truncated = np.zeros(n, dtype=bool)
         self._autoreset = np.zeros(n, dtype=bool)
         self._uniforms = np.zeros((n, PAPER_SAMPLE_SIZE))  # draws behind each env's current scenario
-        self._buffer = np.zeros((n, _DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))
-        self._cursor = np.full(n, _DRAWS_PER_REFILL, dtype=np.int64)
+        self._draws = np.zeros((n, _DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))  # the next scenarios' draws
+        self._cursor = np.full(n, _DRAWS_PER_REFILL, dtype=np.int64)  # next unused row of _draws
+        parallel = n >= PARALLEL_THRESHOLD
+        self._step_kernel = sim.batch_step if parallel else sim.batch_step_serial
+        self._reset_kernel = sim.batch_reset if parallel else sim.batch_reset_serial
         self._rngs: list[np.random.Generator] | None = None
 
     # --- episodes ------------------------------------------------------------------------------
@@ -107,18 +112,22 @@ class ShipLandingVectorEnv(VectorEnv):
         """The Scenario sub-env ``index`` is running (built on demand)."""
         return paper_scenario_from_uniforms(self._uniforms[index].tolist())
 
-    def _reset_envs(self, indices: np.ndarray) -> None:
-        # Draw from each sub-env's generator in blocks: the same stream as rng.random(12) per reset.
+    def _refill_draws(self, indices: np.ndarray) -> None:
+        """Draw the next scenarios' uniforms for the envs of ``indices`` that have used theirs up.
+
+        Blocks of ``rng.random`` from each sub-env's generator: the same stream as the single
+        env's ``rng.random(12)`` per reset.
+        """
         for i in indices[self._cursor[indices] == _DRAWS_PER_REFILL]:
-            self._buffer[i] = self._rngs[i].random((_DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))
+            self._draws[i] = self._rngs[i].random((_DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))
             self._cursor[i] = 0
-        self._uniforms[indices] = self._buffer[indices, self._cursor[indices]]
-        self._cursor[indices] += 1
+
+    def _reset_envs(self, indices: np.ndarray) -> None:
+        self._refill_draws(indices)
         single = self._single
-        reset = sim.batch_reset_parallel if len(indices) >= PARALLEL_THRESHOLD else sim.batch_reset
-        reset(indices, self._uniforms[indices], self._template, self.states, self.times, self._seas,
-              _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials)
-        self._steps[indices] = 0
+        self._reset_kernel(indices, self._draws, self._cursor, self._uniforms, self._template, self.states,
+                           self.times, self._seas, _OBS_LOW, _OBS_HIGH, single._limits, self._obs,
+                           self._potentials, self._steps)
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         if options:
@@ -151,21 +160,16 @@ class ShipLandingVectorEnv(VectorEnv):
         single = self._single
         if single.normalize_actions:
             actions = single._action_offset + single._action_scale * actions
-        restarting = np.flatnonzero(self._autoreset) if self.autoreset_mode == AutoresetMode.NEXT_STEP else []
-        if len(restarting):
-            self._reset_envs(restarting)
-        active = ~self._autoreset if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.ones(self.num_envs, bool)
-        self._rewards[:] = 0.0
-        self._contacts[:] = 0
-        self._limit_codes[:] = 0
-        kernel = sim.batch_advance if self.num_envs >= PARALLEL_THRESHOLD else sim.batch_advance_serial
-        kernel(self.states, self.times, actions, self._applied, single._constants, single._mix, single._mix_inv,
-               single._w_lo, single._w_hi, self._seas, single.substeps, single._h, single._mode, ATTITUDE_GAINS,
-               _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials, self._rewards, self._contacts,
-               self._limit_codes, active, TIME_PENALTY, self._work)
-        self._steps[active] += 1
-        terminated = active & ((self._contacts != sim.CONTACT_NONE) | (self._limit_codes != sim.LIMIT_NONE))
-        truncated = active & (self._steps >= self.max_episode_steps)
+        restart = self._autoreset  # next-step autoreset: these envs restart instead of stepping
+        if restart.any():
+            self._refill_draws(np.flatnonzero(restart))
+        self._step_kernel(restart, self._draws, self._cursor, self._uniforms, self._template, self.states,
+                          self.times, actions, self._applied, single._constants, single._mix, single._mix_inv,
+                          single._w_lo, single._w_hi, self._seas, single.substeps, single._h, single._mode,
+                          ATTITUDE_GAINS, _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials,
+                          self._rewards, self._contacts, self._limit_codes, self._steps, self.max_episode_steps,
+                          self._terminated, self._truncated, TIME_PENALTY, self._work)
+        terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
         infos: dict = {}
         ended = np.flatnonzero(terminated)

@@ -8,7 +8,7 @@ from gymnasium.vector import AutoresetMode
 import shiplanding_env
 from shiplanding_env import simulator as sim
 from shiplanding_env.scenario import paper_scenario_from_uniforms
-from shiplanding_env.vector import ShipLandingVectorEnv
+from shiplanding_env.vector import PARALLEL_THRESHOLD, ShipLandingVectorEnv
 
 
 def _pair(n, autoreset, **kwargs):
@@ -27,8 +27,8 @@ def _descending_actions(rng, n):
 
 
 @pytest.mark.parametrize("autoreset", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
-def test_matches_n_single_envs_step_for_step(autoreset):
-    n = 5
+@pytest.mark.parametrize("n", [5, PARALLEL_THRESHOLD])  # the serial and the threaded kernels
+def test_matches_n_single_envs_step_for_step(n, autoreset):
     sync, native = _pair(n, autoreset, action_mode="attitude")
     assert isinstance(native.unwrapped, ShipLandingVectorEnv)
     assert native.metadata["autoreset_mode"] == autoreset
