@@ -50,6 +50,9 @@ IMPACT_PENALTY = 5.0
 """Per m/s of |impact_velocity| (capped at 2 m/s), subtracted at touchdown on the pad."""
 PEAK_HEIGHT_PENALTY = 20.0
 """Per m of peak_height_error (capped at 0.5 m), subtracted at touchdown on the pad."""
+SLIDE_PENALTY = 5.0
+"""Per m/s of horizontal speed relative to the vessel (capped at 2 m/s), subtracted at touchdown
+on the pad: without it PPO learnt to swoop onto the pad at 2-4 m/s to catch the first peak."""
 
 
 def landing_reward(landing: dict) -> float:
@@ -57,7 +60,8 @@ def landing_reward(landing: dict) -> float:
     if not landing["on_pad"]:
         return -CRASH_PENALTY
     reward = (LANDING_BONUS - IMPACT_PENALTY * min(abs(landing["impact_velocity"]), 2.0)
-              - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5))
+              - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5)
+              - SLIDE_PENALTY * min(landing["horizontal_speed"], 2.0))
     return reward + (SUCCESS_BONUS if landing["success"] else 0.0)
 
 
@@ -147,7 +151,8 @@ class ShipLandingEnv(gym.Env):
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
     centroid above the deck crest, 0 below it), each step gives
     ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
-    ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) + 10 [success]``, and off
+    ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) - 5 min(v_xy, 2) + 10 [success]``
+    (``v_xy`` the horizontal speed relative to the vessel), and off
     the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.
 
     ## Starting State

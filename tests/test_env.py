@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 
 import shiplanding_env
 from shiplanding_env import QuadrotorParams, Scenario
-from shiplanding_env.env import OBSERVATION_NAMES
+from shiplanding_env.env import OBSERVATION_NAMES, landing_reward
 
 
 def _check_env_warnings(env):
@@ -150,6 +150,20 @@ def test_touchdown_off_pad_and_in_water():
     while not info.get("termination_reason"):
         _, _, _, _, info = env.step(np.array([thrust, 0.0, 0.0, 0.0]))
     assert info["termination_reason"] == "water" and "landing" not in info
+
+
+def test_touchdown_reward_prefers_gentle_slow_landings_at_the_peak():
+    ideal = {"on_pad": True, "success": True, "impact_velocity": 0.0, "peak_height_error": 0.0,
+             "horizontal_speed": 0.0}
+    assert landing_reward(ideal) == pytest.approx(20.0)
+    # Each term costs what the docstring says, and is capped.
+    assert landing_reward({**ideal, "impact_velocity": -0.4}) == pytest.approx(18.0)
+    assert landing_reward({**ideal, "peak_height_error": 0.1}) == pytest.approx(18.0)
+    assert landing_reward({**ideal, "horizontal_speed": 1.0}) == pytest.approx(15.0)
+    assert landing_reward({**ideal, "horizontal_speed": 9.0}) == pytest.approx(10.0)
+    assert landing_reward({**ideal, "success": False}) == pytest.approx(10.0)
+    # Off the pad every touchdown costs the same, whatever its speed.
+    assert landing_reward({**ideal, "on_pad": False, "success": False}) == -10.0
 
 
 def test_flight_envelope_terminates_with_reason():
