@@ -147,10 +147,13 @@ class ShipLandingEnv(gym.Env):
     ## Rewards
 
     Shaped for learning; it is *not* the evaluation metric (see ``info["landing"]``).
-    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)``
+    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
-    centroid above the deck crest, 0 below it), each step gives
-    ``Phi(s') - Phi(s) - 0.01``. Touching the deck adds, on the pad,
+    centroid above the deck crest, 0 below it; ``low`` how far the untilted landing gear
+    is below 0.3 m over the highest crest any surface reaches, 0 above it, weighted by
+    ``w``: 0 over the pad, rising linearly to 1 at the deck edge and beyond), each step
+    gives ``Phi(s') - Phi(s) - 0.01``. The ``low`` term asks for the paper's approach:
+    cross the water above the waves, come down over the pad. Touching the deck adds, on the pad,
     ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) - 5 min(v_xy, 2) + 10 [success]``
     (``v_xy`` the horizontal speed relative to the vessel), and off
     the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.

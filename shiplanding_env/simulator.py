@@ -22,13 +22,18 @@ _derivative = numba.njit(cache=True, inline="always", error_model="numpy")(state
 # Layout of the sea/vessel array handed to the compiled code.
 (SEA_KX, SEA_KY, SEA_AMPLITUDE, SEA_OMEGA, SEA_PHASE, SEA_VESSEL_X0, SEA_VESSEL_Y0,
  SEA_VESSEL_VX, SEA_VESSEL_VY, SEA_DECK_OFFSET, SEA_DECK_RADIUS, SEA_GEAR_HEIGHT,
- SEA_RATE, SEA_PERIOD, SEA_SIZE) = range(15)
+ SEA_RATE, SEA_PERIOD, SEA_PAD_RADIUS, SEA_SIZE) = range(16)
 
 CONTACT_NONE, CONTACT_DECK, CONTACT_WATER, INVALID_ACTION = 0, 1, 2, -1
 LIMIT_NONE, LIMIT_ARENA, LIMIT_SPEED, LIMIT_TILT, LIMIT_SPIN = 0, 1, 2, 3, 4
 LIMIT_REASONS = {LIMIT_ARENA: "arena", LIMIT_SPEED: "speed", LIMIT_TILT: "tilt", LIMIT_SPIN: "spin"}
 
 OBS_SIZE = 18
+
+SAFE_MARGIN = 0.3
+"""Clearance (m) over the highest crest that the shaping asks for away from the pad."""
+LOW_PENALTY = 2.0
+"""Shaping weight per m below that clearance, at and beyond the deck edge."""
 
 
 def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
@@ -42,6 +47,7 @@ def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
     sea[SEA_VESSEL_VX], sea[SEA_VESSEL_VY] = scenario.vessel_velocity
     sea[SEA_DECK_OFFSET] = scenario.deck_offset
     sea[SEA_DECK_RADIUS] = scenario.deck_radius
+    sea[SEA_PAD_RADIUS] = scenario.pad_radius
     sea[SEA_GEAR_HEIGHT] = params.gear_height
     sea[SEA_RATE] = scenario.deck.rate
     sea[SEA_PERIOD] = scenario.deck.encounter_period
@@ -215,8 +221,10 @@ def observe(x, t, sea, low, high, limits, obs):
     """Fill the float32 observation; return ``(limit, potential)``.
 
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
-    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest)`` with
-    ``h_crest`` the centroid's height above the deck crest (0 below it).
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
+    with ``h_crest`` the centroid's height above the deck crest (0 below it), ``low`` how far
+    the untilted landing gear is below ``SAFE_MARGIN`` over the highest crest of deck or sea,
+    and ``w`` 0 over the pad rising to 1 at the deck edge (see the env docstring).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
@@ -251,9 +259,14 @@ def observe(x, t, sea, low, high, limits, obs):
     elif max(abs(x[9]), abs(x[10]), abs(x[11])) > limits[4]:
         limit = LIMIT_SPIN
     tilt = math.acos(min(1.0, max(-1.0, math.cos(x[6]) * math.cos(x[7]))))
+    distance = math.hypot(values[0], values[1])
     above_crest = max(x[2] - (sea[SEA_DECK_OFFSET] + amplitude), 0.0)
-    potential = -(math.hypot(values[0], values[1]) + 0.5 * math.hypot(values[3], values[4])
-                  + 0.5 * tilt + 0.5 * above_crest)
+    highest = max(sea[SEA_DECK_OFFSET], 0.0) + amplitude
+    too_low = max(highest + SAFE_MARGIN - (x[2] - sea[SEA_GEAR_HEIGHT]), 0.0)
+    pad, deck = sea[SEA_PAD_RADIUS], sea[SEA_DECK_RADIUS]
+    off_pad = min(max((distance - pad) / (deck - pad), 0.0), 1.0) if deck > pad else (1.0 if distance > pad else 0.0)
+    potential = -(distance + 0.5 * math.hypot(values[3], values[4]) + 0.5 * tilt + 0.5 * above_crest
+                  + LOW_PENALTY * off_pad * too_low)
     return limit, potential
 
 
