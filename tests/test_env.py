@@ -152,6 +152,24 @@ def test_touchdown_off_pad_and_in_water():
     assert info["termination_reason"] == "water" and "landing" not in info
 
 
+@pytest.mark.parametrize("distance, z, expected", [
+    (3.0, 1.0, -(3.0 + 0.5 * 0.5)),        # above the waves: only distance and height above the crest
+    (3.0, 0.6, -(3.0 + 0.05 + 2.0 * 1.0 * 0.3)),  # gear 0.3 m below crest + 0.3 m, off the deck: weight 1
+    (1.0, 0.6, -(1.0 + 0.05 + 2.0 * 0.5 * 0.3)),  # halfway from the pad to the deck edge: weight 0.5
+    (0.2, 0.6, -(0.2 + 0.05)),                    # over the pad, coming down is not "too low"
+])
+def test_shaping_potential_keeps_the_gear_above_the_waves_until_over_the_pad(distance, z, expected):
+    from shiplanding_env import simulator as sim
+    from shiplanding_env.env import _OBS_HIGH, _OBS_LOW
+
+    env = make_raw_env()
+    scenario = Scenario(amplitude=0.5, vessel_velocity=(0.0, 0.0), quad_position=(distance, 0.0, z))
+    sea = sim.sea_array(scenario, env.quadrotor)
+    obs = np.zeros(sim.OBS_SIZE, dtype=np.float32)
+    _, potential = sim.observe(scenario.initial_state(), 0.0, sea, _OBS_LOW, _OBS_HIGH, env._limits, obs)
+    assert potential == pytest.approx(expected, abs=1e-12)
+
+
 def test_touchdown_reward_prefers_gentle_slow_landings_at_the_peak():
     ideal = {"on_pad": True, "success": True, "impact_velocity": 0.0, "peak_height_error": 0.0,
              "horizontal_speed": 0.0}
