@@ -9,6 +9,7 @@ array (layout ``SEA_*`` below) so the compiled code needs no Python objects.
 from __future__ import annotations
 
 import math
+import types
 
 import numba
 import numpy as np
@@ -323,72 +324,54 @@ def _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low
     _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def batch_reset(indices, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
-                potentials, steps):
-    """Restart every env of ``indices`` (see ``_restart_env``), over numba threads."""
+def _serial_and_parallel(func):
+    """Compile ``func`` (a loop over ``numba.prange``) twice: over numba threads, and on one thread.
+
+    The one-thread version is for small batches, where starting threads costs more than it
+    saves. It is compiled from a renamed copy because numba's cache keys compiled code by the
+    function's name, so the two would otherwise share (and overwrite) one cache entry.
+    """
+    serial = types.FunctionType(func.__code__, func.__globals__, func.__name__ + "_serial")
+    serial.__qualname__ = serial.__name__
+    serial.__doc__ = func.__doc__
+    jit = numba.njit(cache=True, error_model="numpy")
+    return numba.njit(cache=True, parallel=True, error_model="numpy")(func), jit(serial)
+
+
+def _batch_reset(indices, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                 potentials, steps):
+    """Restart every env of ``indices`` (see ``_restart_env``)."""
     for j in numba.prange(indices.shape[0]):
         _restart_env(indices[j], draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
                      potentials, steps)
 
 
-@numba.njit(cache=True, error_model="numpy")
-def batch_reset_serial(indices, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
-                       potentials, steps):
-    """``batch_reset`` on one thread."""
-    for j in range(indices.shape[0]):
-        _restart_env(indices[j], draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
-                     potentials, steps)
+def _batch_step(restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
+                w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
+                limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
+    """One vector step: each env restarts (a next-step autoreset) or is advanced and observed.
 
-
-@numba.njit(cache=True, error_model="numpy")
-def _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
-              w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
-              limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
-    """Env ``i``'s part of a vector step: restart it (a next-step autoreset) or advance and observe it.
-
-    The shaping reward goes into ``rewards[i]``; the end-of-episode terms are the caller's.
+    The shaping reward goes into ``rewards``; the end-of-episode terms are the caller's.
     """
-    contacts[i] = CONTACT_NONE
-    limit_codes[i] = LIMIT_NONE
-    if restart[i]:
-        _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
-                     potentials, steps)
-        rewards[i] = 0.0
-        terminated[i] = False
-        truncated[i] = False
-        return
-    contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
-                         substeps, h, mode, gains, work[i])
-    times[i] = t
-    limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
-    contacts[i] = contact
-    limit_codes[i] = limit
-    rewards[i] = potential - potentials[i] - time_penalty
-    potentials[i] = potential
-    steps[i] += 1
-    terminated[i] = contact != CONTACT_NONE or limit != LIMIT_NONE
-    truncated[i] = steps[i] >= max_steps
-
-
-# Two entry points with their own names (numba caches compiled code by function name).
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def batch_step(restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
-               w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
-               limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
-    """Every env in one parallel region over numba threads (restarts included): for large batches."""
     for i in numba.prange(states.shape[0]):
-        _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
-                  w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
-                  limit_codes, steps, max_steps, terminated, truncated, time_penalty, work)
+        if restart[i]:
+            _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low, high, limits, obs,
+                         potentials, steps)
+            contact, limit, reward = CONTACT_NONE, LIMIT_NONE, 0.0
+        else:
+            contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
+                                 substeps, h, mode, gains, work[i])
+            times[i] = t
+            limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
+            reward = potential - potentials[i] - time_penalty
+            potentials[i] = potential
+            steps[i] += 1
+        contacts[i] = contact
+        limit_codes[i] = limit
+        rewards[i] = reward
+        terminated[i] = contact != CONTACT_NONE or limit != LIMIT_NONE
+        truncated[i] = steps[i] >= max_steps
 
 
-@numba.njit(cache=True, error_model="numpy")
-def batch_step_serial(restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix,
-                      mix_inv, w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials,
-                      rewards, contacts, limit_codes, steps, max_steps, terminated, truncated, time_penalty, work):
-    """Every env on one thread: for small batches, where starting threads costs more than it saves."""
-    for i in range(states.shape[0]):
-        _step_env(i, restart, draws, cursors, uniforms, template, states, times, actions, applied, c, mix, mix_inv,
-                  w_lo, w_hi, seas, substeps, h, mode, gains, low, high, limits, obs, potentials, rewards, contacts,
-                  limit_codes, steps, max_steps, terminated, truncated, time_penalty, work)
+batch_reset, batch_reset_serial = _serial_and_parallel(_batch_reset)
+batch_step, batch_step_serial = _serial_and_parallel(_batch_step)

@@ -118,7 +118,7 @@ class ShipLandingVectorEnv(VectorEnv):
         Blocks of ``rng.random`` from each sub-env's generator: the same stream as the single
         env's ``rng.random(12)`` per reset.
         """
-        for i in indices[self._cursor[indices] == _DRAWS_PER_REFILL]:
+        for i in indices[self._cursor[indices] >= _DRAWS_PER_REFILL]:
             self._draws[i] = self._rngs[i].random((_DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))
             self._cursor[i] = 0
 
@@ -161,8 +161,9 @@ class ShipLandingVectorEnv(VectorEnv):
         if single.normalize_actions:
             actions = single._action_offset + single._action_scale * actions
         restart = self._autoreset  # next-step autoreset: these envs restart instead of stepping
-        if restart.any():
-            self._refill_draws(np.flatnonzero(restart))
+        exhausted = np.flatnonzero(restart & (self._cursor >= _DRAWS_PER_REFILL))
+        if len(exhausted):
+            self._refill_draws(exhausted)
         self._step_kernel(restart, self._draws, self._cursor, self._uniforms, self._template, self.states,
                           self.times, actions, self._applied, single._constants, single._mix, single._mix_inv,
                           single._w_lo, single._w_hi, self._seas, single.substeps, single._h, single._mode,

@@ -136,3 +136,15 @@ def test_missing_truncated_and_foreign_checkpoints_raise(tmp_path):
         load_agent(agent)
     with pytest.raises(ValueError, match="agent.json"):
         controllers.make("ppo", path=tmp_path / "nowhere")
+
+
+def test_select_evaluates_the_checkpoints_from_a_step_on(short_run, capsys):
+    from train.select import main as select_main
+
+    root, _, _ = short_run
+    select_main([str(root / "run"), "--episodes", "2", "--from-step", "2000"])
+    out = capsys.readouterr().out
+    assert "checkpoints/step_1024 " not in out and "checkpoints/step_2048" in out
+    assert "final" in out and out.strip().splitlines()[-1].startswith("best: ")
+    with pytest.raises(SystemExit):
+        select_main([str(root / "run"), "--from-step", "-5"])

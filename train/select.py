@@ -1,6 +1,6 @@
 """Pick the checkpoint to ship: evaluate every agent folder of a run on the selection seeds.
 
-    python -m train.select runs/ppo [--episodes 100] [--ship]
+    python -m train.select runs/ppo [--episodes 100] [--from-step 0] [--ship]
 
 Selection seeds are ``env.reset(seed=eval_seed + i)`` (1,000,000 + i by default), the same
 held-out seeds as the periodic evaluation, never the seeds used to report quality
@@ -25,15 +25,20 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run", type=Path, help="training output folder")
     parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--from-step", type=int, default=0,
+                        help="skip checkpoints saved before this many timesteps (early ones hover out the time limit)")
     parser.add_argument("--ship", action="store_true", help=f"copy the best agent to {SHIPPED_AGENT}")
     args = parser.parse_args(argv)
     if not (args.run / "config.json").is_file():
         parser.error(f"{args.run} is not a training output folder (no config.json)")
     if args.episodes <= 0:
         parser.error(f"--episodes must be positive, got {args.episodes}")
+    if args.from_step < 0:
+        parser.error(f"--from-step must be >= 0, got {args.from_step}")
     config = replace(load_config(args.run / "config.json"), eval_episodes=args.episodes)
     scenarios = evaluation_scenarios(config)
     folders = sorted(args.run.glob("checkpoints/step_*"), key=lambda p: int(p.name.split("_")[1]))
+    folders = [f for f in folders if int(f.name.split("_")[1]) >= args.from_step]
     folders += [args.run / name for name in ("best", "final") if (args.run / name / "model.zip").is_file()]
     results = []
     for folder in folders:
