@@ -39,7 +39,11 @@ from shiplanding_env.scenario import PAPER_SAMPLE_SIZE, Scenario, paper_scenario
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
 _DRAWS_PER_REFILL = 64  # scenarios' worth of uniforms drawn from a sub-env's generator at once
-_LIMIT_NAMES = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)], dtype=object)
+# An ended env's reason code: its limit code (1-4), or one of these two for a contact.
+_TOUCHDOWN, _WATER = len(sim.LIMIT_REASONS) + 1, len(sim.LIMIT_REASONS) + 2
+_REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)] + ["touchdown", "water"],
+                    dtype=object)
+_END_PENALTIES = np.array([0.0] + [CRASH_PENALTY] * len(sim.LIMIT_REASONS) + [0.0, WATER_PENALTY])
 
 
 class ShipLandingVectorEnv(VectorEnv):
@@ -119,7 +123,7 @@ class ShipLandingVectorEnv(VectorEnv):
         env's ``rng.random(12)`` per reset.
         """
         for i in indices[self._cursor[indices] >= _DRAWS_PER_REFILL]:
-            self._draws[i] = self._rngs[i].random((_DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))
+            self._rngs[i].random(out=self._draws[i])
             self._cursor[i] = 0
 
     def _reset_envs(self, indices: np.ndarray) -> None:
@@ -193,14 +197,13 @@ class ShipLandingVectorEnv(VectorEnv):
         n = self.num_envs
         mask = np.zeros(n, dtype=bool)
         mask[ended] = True
-        reasons = np.full(n, None, dtype=object)
-        reasons[ended] = _LIMIT_NAMES[self._limit_codes[ended]]
         contacts = self._contacts[ended]
-        reasons[ended[contacts == sim.CONTACT_WATER]] = "water"
-        touchdowns = ended[contacts == sim.CONTACT_DECK]
-        reasons[touchdowns] = "touchdown"
-        rewards[ended[(contacts != sim.CONTACT_DECK) & (contacts != sim.CONTACT_WATER)]] -= CRASH_PENALTY
-        rewards[ended[contacts == sim.CONTACT_WATER]] -= WATER_PENALTY
+        codes = np.where(contacts == sim.CONTACT_DECK, _TOUCHDOWN,
+                         np.where(contacts == sim.CONTACT_WATER, _WATER, self._limit_codes[ended]))
+        reasons = np.full(n, None, dtype=object)
+        reasons[ended] = _REASONS[codes]
+        rewards[ended] -= _END_PENALTIES[codes]  # a touchdown's reward is its landing report's
+        touchdowns = ended[codes == _TOUCHDOWN]
         landing_rows: dict[int, dict] = {}
         for i in touchdowns:
             landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)),
