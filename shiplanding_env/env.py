@@ -149,9 +149,9 @@ class ShipLandingEnv(gym.Env):
     Shaped for learning; it is *not* the evaluation metric (see ``info["landing"]``).
     With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
-    centroid above the deck crest, 0 below it; ``low`` how far the untilted landing gear
-    is below 0.3 m over the highest crest any surface reaches, 0 above it, weighted by
-    ``w``: 0 over the pad, rising linearly to 1 at the deck edge and beyond), each step
+    centroid above the deck crest, 0 below it; ``low`` how far the landing gear, taken
+    untilted, is below a level 0.3 m above the highest crest deck or sea can reach, 0 above
+    it; ``w`` 0 over the pad, rising linearly to 1 at the deck edge and beyond), each step
     gives ``Phi(s') - Phi(s) - 0.01 - 0.1 w low``: flying low off the pad also costs per
     step, so the paper's approach (cross the water above the waves, come down over the pad)
     is what pays best, not only what the shaping suggests. Touching the deck adds, on the pad,
