@@ -152,9 +152,8 @@ class ShipLandingEnv(gym.Env):
     centroid above the deck crest, 0 below it; ``low`` how far the landing gear, taken
     untilted, is below a level 0.3 m above the highest crest deck or sea can reach, 0 above
     it; ``w`` 0 over the pad, rising linearly to 1 at the deck edge and beyond), each step
-    gives ``Phi(s') - Phi(s) - 0.01 - 0.1 w low``: flying low off the pad also costs per
-    step, so the paper's approach (cross the water above the waves, come down over the pad)
-    is what pays best, not only what the shaping suggests. Touching the deck adds, on the pad,
+    gives ``Phi(s') - Phi(s) - 0.01``. The ``low`` term asks for the paper's approach:
+    cross the water above the waves, come down over the pad. Touching the deck adds, on the pad,
     ``10 - 5 min(|v_imp|, 2) - 20 min(peak_height_error, 0.5) - 5 min(v_xy, 2) + 10 [success]``
     (``v_xy`` the horizontal speed relative to the vessel), and off
     the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.
@@ -293,7 +292,7 @@ class ShipLandingEnv(gym.Env):
         self._sea = sim.sea_array(scenario, self.quadrotor)
         self.state = scenario.initial_state()
         self.time = 0.0
-        limit, self._potential, _ = sim.observe(self.state, 0.0, self._sea, _OBS_LOW, _OBS_HIGH,
+        limit, self._potential = sim.observe(self.state, 0.0, self._sea, _OBS_LOW, _OBS_HIGH,
                                              self._limits, self._obs)
         if limit != sim.LIMIT_NONE:
             raise ValueError(
@@ -327,9 +326,9 @@ class ShipLandingEnv(gym.Env):
                                          self.substeps, self._h, self._mode, ATTITUDE_GAINS, self._work)
         if contact == sim.INVALID_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
-        limit, potential, low_flight = sim.observe(self.state, self.time, self._sea, _OBS_LOW, _OBS_HIGH,
-                                                   self._limits, self._obs)
-        reward = potential - self._potential - TIME_PENALTY - sim.LOW_FLIGHT_COST * low_flight
+        limit, potential = sim.observe(self.state, self.time, self._sea, _OBS_LOW, _OBS_HIGH,
+                                       self._limits, self._obs)
+        reward = potential - self._potential - TIME_PENALTY
         self._potential = potential
         info = {"time": self.time, "applied_action": self._applied.copy()}
         terminated = True

@@ -35,9 +35,6 @@ SAFE_MARGIN = 0.3
 """Clearance (m) over the highest crest that the shaping asks for away from the pad."""
 LOW_PENALTY = 2.0
 """Shaping weight per m below that clearance, at and beyond the deck edge."""
-LOW_FLIGHT_COST = 0.1
-"""Reward per step and per m below that clearance (same weighting): unlike the potential it is
-not paid back on landing, so the best policy crosses the water high, as the paper's NMPC does."""
 
 
 def sea_array(scenario: Scenario, params: QuadrotorParams) -> np.ndarray:
@@ -222,15 +219,13 @@ def _locate_contact(x, t0, u, c, h, sea, gap_end, x_try, tmp):
 
 @numba.njit(cache=True, error_model="numpy")
 def observe(x, t, sea, low, high, limits, obs):
-    """Fill the float32 observation and rate the state for the reward.
+    """Fill the float32 observation; return ``(limit, potential)``.
 
-    Returns ``(limit, potential, low_flight)``. ``limit`` says which limit (if any) the state
-    is outside; ``potential`` is the reward-shaping potential
-    ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 low_flight)`` with ``h_crest``
-    the centroid's height above the deck crest (0 below it) and ``low_flight = w low``:
-    ``low`` how far the untilted landing gear is below ``SAFE_MARGIN`` over the highest
-    crest of deck or sea, ``w`` 0 over the pad rising to 1 at the deck edge (see the env
-    docstring, which also charges ``low_flight`` per step).
+    ``limit`` says which limit (if any) the state is outside; ``potential`` is the
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
+    with ``h_crest`` the centroid's height above the deck crest (0 below it), ``low`` how far
+    the untilted landing gear is below ``SAFE_MARGIN`` over the highest crest of deck or sea,
+    and ``w`` 0 over the pad rising to 1 at the deck edge (see the env docstring).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
@@ -271,10 +266,9 @@ def observe(x, t, sea, low, high, limits, obs):
     too_low = max(highest + SAFE_MARGIN - (x[2] - sea[SEA_GEAR_HEIGHT]), 0.0)
     pad, deck = sea[SEA_PAD_RADIUS], sea[SEA_DECK_RADIUS]
     off_pad = min(max((distance - pad) / (deck - pad), 0.0), 1.0) if deck > pad else (1.0 if distance > pad else 0.0)
-    low_flight = off_pad * too_low
     potential = -(distance + 0.5 * math.hypot(values[3], values[4]) + 0.5 * tilt + 0.5 * above_crest
-                  + LOW_PENALTY * low_flight)
-    return limit, potential, low_flight
+                  + LOW_PENALTY * off_pad * too_low)
+    return limit, potential
 
 
 # --- batched kernels for the native vector env ---------------------------------------------------
@@ -327,7 +321,7 @@ def _restart_env(i, draws, cursors, uniforms, template, states, times, seas, low
     steps[i] = 0
     paper_scenario_arrays(uniforms[i], template, seas[i], states[i])
     times[i] = 0.0
-    _, potentials[i], _ = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
+    _, potentials[i] = observe(states[i], 0.0, seas[i], low, high, limits, obs[i])
 
 
 def _serial_and_parallel(func):
@@ -368,8 +362,8 @@ def _batch_step(restart, draws, cursors, uniforms, template, states, times, acti
             contact, t = advance(states[i], times[i], actions[i], applied[i], c, mix, mix_inv, w_lo, w_hi, seas[i],
                                  substeps, h, mode, gains, work[i])
             times[i] = t
-            limit, potential, low_flight = observe(states[i], t, seas[i], low, high, limits, obs[i])
-            reward = potential - potentials[i] - time_penalty - LOW_FLIGHT_COST * low_flight
+            limit, potential = observe(states[i], t, seas[i], low, high, limits, obs[i])
+            reward = potential - potentials[i] - time_penalty
             potentials[i] = potential
             steps[i] += 1
         contacts[i] = contact

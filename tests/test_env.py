@@ -152,13 +152,13 @@ def test_touchdown_off_pad_and_in_water():
     assert info["termination_reason"] == "water" and "landing" not in info
 
 
-@pytest.mark.parametrize("distance, z, low", [
-    (3.0, 1.0, 0.0),         # above the waves: not low
-    (3.0, 0.7, 0.2),         # gear 0.2 m below crest + 0.3 m, off the deck: weight 1
-    (1.0, 0.7, 0.5 * 0.2),   # halfway from the pad to the deck edge: weight 0.5
-    (0.2, 0.7, 0.0),         # over the pad, coming down is not "too low"
+@pytest.mark.parametrize("distance, z, expected", [
+    (3.0, 1.0, -(3.0 + 0.5 * 0.5)),        # above the waves: only distance and height above the crest
+    (3.0, 0.6, -(3.0 + 0.05 + 2.0 * 1.0 * 0.3)),  # gear 0.3 m below crest + 0.3 m, off the deck: weight 1
+    (1.0, 0.6, -(1.0 + 0.05 + 2.0 * 0.5 * 0.3)),  # halfway from the pad to the deck edge: weight 0.5
+    (0.2, 0.6, -(0.2 + 0.05)),                    # over the pad, coming down is not "too low"
 ])
-def test_shaping_keeps_the_gear_above_the_waves_until_over_the_pad(distance, z, low):
+def test_shaping_potential_keeps_the_gear_above_the_waves_until_over_the_pad(distance, z, expected):
     from shiplanding_env import simulator as sim
     from shiplanding_env.env import _OBS_HIGH, _OBS_LOW
 
@@ -166,15 +166,8 @@ def test_shaping_keeps_the_gear_above_the_waves_until_over_the_pad(distance, z, 
     scenario = Scenario(amplitude=0.5, vessel_velocity=(0.0, 0.0), quad_position=(distance, 0.0, z))
     sea = sim.sea_array(scenario, env.quadrotor)
     obs = np.zeros(sim.OBS_SIZE, dtype=np.float32)
-    _, potential, low_flight = sim.observe(scenario.initial_state(), 0.0, sea, _OBS_LOW, _OBS_HIGH,
-                                           env._limits, obs)
-    assert low_flight == pytest.approx(low, abs=1e-12)
-    above_crest = z - 0.5
-    assert potential == pytest.approx(-(distance + 0.5 * above_crest + 2.0 * low), abs=1e-12)
-    # The step reward charges it too: hovering in place low off the deck loses reward every step.
-    env.reset(options={"scenario": scenario})
-    _, reward, _, _, _ = env.step(np.array([env.quadrotor.hover_thrust, 0.0, 0.0, 0.0]))
-    assert reward == pytest.approx(-0.01 - 0.1 * low, abs=1e-3)
+    _, potential = sim.observe(scenario.initial_state(), 0.0, sea, _OBS_LOW, _OBS_HIGH, env._limits, obs)
+    assert potential == pytest.approx(expected, abs=1e-12)
 
 
 def test_touchdown_reward_prefers_gentle_slow_landings_at_the_peak():
