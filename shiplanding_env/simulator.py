@@ -224,8 +224,8 @@ def observe(x, t, sea, low, high, limits, obs):
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
     reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
     with ``h_crest`` the centroid's height above the deck crest (0 below it), ``low`` how far
-    the untilted landing gear is below ``SAFE_MARGIN`` over the highest crest of deck or sea,
-    and ``w`` 0 over the pad rising to 1 at the deck edge (see the env docstring).
+    the landing gear (taken untilted) is below ``SAFE_MARGIN`` above the highest crest deck
+    or sea can reach, and ``w`` 0 over the pad rising to 1 at the deck edge (env docstring).
 
     ``limits`` = (max horizontal distance, max altitude, max speed, max |roll|/|pitch|,
     max body rate). The observation is clipped to ``[low, high]``.
