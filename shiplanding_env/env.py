@@ -147,7 +147,7 @@ class ShipLandingEnv(gym.Env):
     ## Rewards
 
     Shaped for learning; it is *not* the evaluation metric (see ``info["landing"]``).
-    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
+    With the potential ``Phi = -(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 4 w low)``
     (``d_xy`` horizontal distance to the pad centre, ``h_crest`` the height of the
     centroid above the deck crest, 0 below it; ``low`` how far the landing gear, taken
     untilted, is below a level 0.3 m above the highest crest deck or sea can reach, 0 above

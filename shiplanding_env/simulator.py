@@ -33,7 +33,7 @@ OBS_SIZE = 18
 
 SAFE_MARGIN = 0.3
 """Clearance (m) over the highest crest that the shaping asks for away from the pad."""
-LOW_PENALTY = 2.0
+LOW_PENALTY = 4.0
 """Shaping weight per m below that clearance, at and beyond the deck edge."""
 
 
@@ -222,7 +222,7 @@ def observe(x, t, sea, low, high, limits, obs):
     """Fill the float32 observation; return ``(limit, potential)``.
 
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
-    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 2 w low)``
+    reward-shaping potential ``-(d_xy + 0.5 |v_rel_xy| + 0.5 tilt + 0.5 h_crest + 4 w low)``
     with ``h_crest`` the centroid's height above the deck crest (0 below it), ``low`` how far
     the landing gear (taken untilted) is below ``SAFE_MARGIN`` above the highest crest deck
     or sea can reach, and ``w`` 0 over the pad rising to 1 at the deck edge (env docstring).

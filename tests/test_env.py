@@ -154,8 +154,8 @@ def test_touchdown_off_pad_and_in_water():
 
 @pytest.mark.parametrize("distance, z, expected", [
     (3.0, 1.0, -(3.0 + 0.5 * 0.5)),        # above the waves: only distance and height above the crest
-    (3.0, 0.6, -(3.0 + 0.05 + 2.0 * 1.0 * 0.3)),  # gear 0.3 m below crest + 0.3 m, off the deck: weight 1
-    (1.0, 0.6, -(1.0 + 0.05 + 2.0 * 0.5 * 0.3)),  # halfway from the pad to the deck edge: weight 0.5
+    (3.0, 0.6, -(3.0 + 0.05 + 4.0 * 1.0 * 0.3)),  # gear 0.3 m below crest + 0.3 m, off the deck: weight 1
+    (1.0, 0.6, -(1.0 + 0.05 + 4.0 * 0.5 * 0.3)),  # halfway from the pad to the deck edge: weight 0.5
     (0.2, 0.6, -(0.2 + 0.05)),                    # over the pad, coming down is not "too low"
 ])
 def test_shaping_potential_keeps_the_gear_above_the_waves_until_over_the_pad(distance, z, expected):
