@@ -13,24 +13,11 @@ from __future__ import annotations
 
 import argparse
 
-import gymnasium as gym
-
 import controllers
-import shiplanding_env  # noqa: F401
 from controllers.rollout import run_episode
 from evaluate.metrics import landing_summary
+from evaluate.suites import seeded_scenarios
 from shiplanding_env import Scenario
-
-
-def seeded_scenarios(count: int, first_seed: int = 0) -> list[Scenario]:
-    """The scenarios ``env.reset(seed=s)`` draws for s = first_seed, ..., first_seed + count - 1."""
-    env = gym.make("ShipLanding-v0")
-    scenarios = []
-    for seed in range(first_seed, first_seed + count):
-        env.reset(seed=seed)
-        scenarios.append(env.unwrapped.scenario)
-    env.close()
-    return scenarios
 
 
 def main(argv=None) -> None:

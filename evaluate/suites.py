@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import math
 
+import gymnasium as gym
 import numpy as np
 
+import shiplanding_env  # noqa: F401  (registers ShipLanding-v0)
 from shiplanding_env import Scenario
 
 SUITES = ("paper", "random")
@@ -71,3 +73,15 @@ def scenario_parameters(scenario: Scenario) -> dict:
         "phase": scenario.phase,
         "peak_deck_speed": scenario.amplitude * abs(scenario.deck.rate),
     }
+
+
+def seeded_scenarios(count: int, first_seed: int = 0, env_id: str = "ShipLanding-v0",
+                     **env_kwargs) -> list[Scenario]:
+    """The scenarios ``env.reset(seed=s)`` draws for s = first_seed, ..., first_seed + count - 1."""
+    env = gym.make(env_id, **env_kwargs)
+    scenarios = []
+    for seed in range(first_seed, first_seed + count):
+        env.reset(seed=seed)
+        scenarios.append(env.unwrapped.scenario)
+    env.close()
+    return scenarios

@@ -22,13 +22,13 @@ import sys
 import time
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 
 import shiplanding_env  # noqa: F401
 from controllers.ppo import PPOController, load_agent, save_agent
 from controllers.rollout import run_episode
 from evaluate.metrics import landing_summary
+from evaluate.suites import seeded_scenarios
 from shiplanding_env import Scenario
 from train.config import TrainConfig
 
@@ -79,13 +79,7 @@ def build_model(config: TrainConfig, venv, tensorboard_log: str | None = None):
 
 def evaluation_scenarios(config: TrainConfig) -> list[Scenario]:
     """Held-out scenarios: ``env.reset(seed=eval_seed + i)``, never used for training."""
-    env = gym.make(config.env_id, **config.env_kwargs)
-    scenarios = []
-    for i in range(config.eval_episodes):
-        env.reset(seed=config.eval_seed + i)
-        scenarios.append(env.unwrapped.scenario)
-    env.close()
-    return scenarios
+    return seeded_scenarios(config.eval_episodes, config.eval_seed, config.env_id, **config.env_kwargs)
 
 
 def evaluate_agent(folder: Path, scenarios: list[Scenario]) -> dict:
