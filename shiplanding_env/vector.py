@@ -177,9 +177,8 @@ class ShipLandingVectorEnv(VectorEnv):
         terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
         infos: dict = {}
-        ended = np.flatnonzero(terminated)
-        if len(ended):
-            infos = self._ending_infos(ended, rewards)
+        if terminated.any():
+            infos = self._ending_infos(terminated, rewards)
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             finished = np.flatnonzero(done)
@@ -192,11 +191,10 @@ class ShipLandingVectorEnv(VectorEnv):
             self._autoreset = done
         return self._obs.copy(), rewards, terminated, truncated, infos
 
-    def _ending_infos(self, ended: np.ndarray, rewards: np.ndarray) -> dict:
+    def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray) -> dict:
         """``termination_reason`` and touchdown ``landing`` figures for the envs that ended."""
         n = self.num_envs
-        mask = np.zeros(n, dtype=bool)
-        mask[ended] = True
+        ended = np.flatnonzero(terminated)
         contacts = self._contacts[ended]
         codes = np.where(contacts == sim.CONTACT_DECK, _TOUCHDOWN,
                          np.where(contacts == sim.CONTACT_WATER, _WATER, self._limit_codes[ended]))
@@ -210,7 +208,7 @@ class ShipLandingVectorEnv(VectorEnv):
                                      self._single.quadrotor, self._single.thresholds)
             landing_rows[int(i)] = landing
             rewards[i] += landing_reward(landing)
-        infos = {"termination_reason": reasons, "_termination_reason": mask}
+        infos = {"termination_reason": reasons, "_termination_reason": terminated.copy()}
         if landing_rows:
             landed = np.zeros(n, dtype=bool)
             landed[list(landing_rows)] = True
