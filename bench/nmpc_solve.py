@@ -39,7 +39,8 @@ def run(repeats: int = 5) -> dict:
         run_episode(controller, scenario)  # warm-up
         samples, landings, qp_failures = [], [], 0
         for _ in range(repeats):
-            landings.append(run_episode(controller, scenario).landing or {})
+            landing = run_episode(controller, scenario).landing
+            landings.append(landing.to_dict() if landing else {})
             # RTI's first sample is the cold IPOPT start; it is counted in IPOPT's row.
             samples += controller.history[1:] if solver == "rti" else controller.history
             qp_failures += controller.qp_failures

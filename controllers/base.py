@@ -7,26 +7,36 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from shiplanding_env import Scenario
+from shiplanding_env import Briefing
 
 
 @runtime_checkable
 class Controller(Protocol):
-    """A policy for ShipLanding-v0.
+    """A policy for ShipLanding.
 
-    ``reset(scenario)`` is called once at the start of each episode with the episode's
-    :class:`~shiplanding_env.Scenario` (a model-based controller knows the sea state, as
-    in the paper); ``act(observation)`` is then called once per control period with the
-    env's observation and returns the env's action (shape (4,)).
-
-    A controller may have an ``env_kwargs`` dict naming the env options its actions are
-    for (the PPO agent: ``{"action_mode": "attitude"}``); without one, actions are the
-    paper's input in physical units. The physical scenario is the same either way.
+    * ``env_kwargs``: the env options its actions are for (the PPO agent:
+      ``{"action_mode": "attitude"}``; ``{}`` for the paper's input in physical units). The
+      physical scenario is the same either way; the rollout builds the env with them.
+    * ``reset(briefing)``: once per episode, with the env's
+      :class:`~shiplanding_env.Briefing` (``env.unwrapped.briefing()``): pad and deck
+      geometry, nominal quadrotor parameters, reference altitude, the control period at which
+      ``act`` will be called, and, in ShipLanding-v0's privileged mode, the true scenario (the
+      paper assumes a known sea). A controller that needs what the briefing withholds raises
+      ``ValueError`` here.
+    * ``act(observation)``: once per control period; returns the env's action (shape (4,)).
+    * ``diagnostics()``: figures of the episode so far for the evaluation tables, a flat dict:
+      ``qp_failures``/``ipopt_failures`` counts go to ``episodes.csv``, ``solve_times_ms`` and
+      ``feedback_times_ms`` (lists, one per sample) to ``timings.csv``; ``{}`` when there is
+      nothing to report.
     """
 
-    def reset(self, scenario: Scenario) -> None: ...
+    env_kwargs: dict
+
+    def reset(self, briefing: Briefing) -> None: ...
 
     def act(self, observation: np.ndarray) -> np.ndarray: ...
+
+    def diagnostics(self) -> dict: ...
 
 
 _REGISTRY: dict[str, Callable[..., Controller]] = {}

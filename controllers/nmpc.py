@@ -39,8 +39,13 @@ import numpy as np
 from controllers.ocp import NX, LandingOCP
 from controllers.switching import gamma as gamma_of
 from controllers.switching import steps_to_peak, xi
-from shiplanding_env import QuadrotorParams, Scenario
-from shiplanding_env.env import OBSERVATION_SIZE
+from shiplanding_env import Briefing, QuadrotorParams, Scenario
+from shiplanding_env.briefing import as_briefing
+from shiplanding_env.observation import PRIVILEGED
+
+OBSERVATION_SIZE = PRIVILEGED.size
+_RELATIVE_STATE = [PRIVILEGED.index(n) for n in ("x_rel", "y_rel", "z_rel", "vx_rel", "vy_rel", "vz_rel",
+                                                  "roll", "pitch", "yaw", "p", "q", "r")]
 
 
 @dataclass
@@ -69,8 +74,8 @@ class SwitchedNMPC:
 
     Parameters
     ----------
-    horizon, sample_time : N = 20 and Ts = 0.1 s (paper). ``act`` must be called once
-        per ``sample_time`` (the env's control period).
+    horizon, sample_time : N = 20 and Ts = 0.1 s (paper). ``act`` is called once per
+        control period of the env; ``reset`` refuses a briefing whose control period differs.
     virtual_point : delta_p, added to the vessel's horizontal position in both references
         (default 0: the references already follow the vessel's predicted motion).
     touchdown_margin : how far below the crest the landing gear is aimed, in m.
@@ -117,13 +122,16 @@ class SwitchedNMPC:
         self.qp_failures = 0
         self.ipopt_failures = 0
         self.history: list[StepDiagnostics] = []
-        self._injected = {"qp": 0, "ipopt": 0}
+        self.env_kwargs: dict = {}
 
     # --- episode -----------------------------------------------------------------------------
-    def reset(self, scenario: Scenario) -> None:
-        if not isinstance(scenario, Scenario):
-            raise ValueError(f"reset() needs a shiplanding_env.Scenario, got {type(scenario).__name__}")
-        self.scenario = scenario
+    def reset(self, briefing: Briefing | Scenario) -> None:
+        """Start an episode. The paper's NMPC knows the sea: it needs the privileged briefing."""
+        briefing = as_briefing(briefing)
+        if abs(briefing.control_period - self.sample_time) > 1e-12:
+            raise ValueError(f"SwitchedNMPC(sample_time={self.sample_time}) cannot run in an env with control "
+                             f"period {briefing.control_period} s; build it with sample_time={briefing.control_period}")
+        self.scenario = briefing.require_scenario("SwitchedNMPC")
         self._k = 0
         self._aligned = False
         self._target_peak: float | None = None
@@ -145,21 +153,22 @@ class SwitchedNMPC:
         s = self.scenario
         vx, vy = s.vessel.horizontal_position(t)
         deck = s.deck
-        yaw = float(obs[8])
+        rel = np.asarray(obs, dtype=float)[_RELATIVE_STATE]
+        yaw = float(rel[8])
         if self._yaw is not None:  # unwrap against the previous sample
             yaw = self._yaw + math.remainder(yaw - self._yaw, 2 * math.pi)
         self._yaw = yaw
         return np.array([
-            obs[0] + vx, obs[1] + vy, obs[2] + deck.height(t),
-            obs[3] + s.vessel_velocity[0], obs[4] + s.vessel_velocity[1], obs[5] + deck.heave_rate(t),
-            obs[6], obs[7], yaw, obs[9], obs[10], obs[11],
+            rel[0] + vx, rel[1] + vy, rel[2] + deck.height(t),
+            rel[3] + s.vessel.velocity[0], rel[4] + s.vessel.velocity[1], rel[5] + deck.heave_rate(t),
+            rel[6], rel[7], yaw, rel[9], rel[10], rel[11],
         ], dtype=float)
 
     # --- switching -----------------------------------------------------------------------------
     def _is_aligned(self, x: np.ndarray, t: float) -> bool:
         s = self.scenario
         target = np.array(s.vessel.horizontal_position(t)) + self.virtual_point
-        rel_v = x[3:5] - np.array(s.vessel_velocity)
+        rel_v = x[3:5] - np.array(s.vessel.velocity)
         return (np.hypot(*(x[:2] - target)) <= self.align_position_tol
                 and abs(x[2] - s.reference_altitude) <= self.align_height_tol
                 and np.hypot(*rel_v) <= self.align_speed_tol and abs(x[5]) <= self.align_speed_tol)
@@ -186,8 +195,8 @@ class SwitchedNMPC:
         """x_r (hover at A_ref) and x_rA (vessel at the peak / at the deck) over the horizon."""
         s = self.scenario
         times = t + self.sample_time * np.arange(self.horizon + 1)
-        vel = np.array(s.vessel_velocity)
-        xy = np.array(s.vessel_position)[:, None] + vel[:, None] * times[None, :] + self.virtual_point[:, None]
+        vel = np.array(s.vessel.velocity)
+        xy = np.array(s.vessel.position)[:, None] + vel[:, None] * times[None, :] + self.virtual_point[:, None]
         ref_b = np.zeros((NX, self.horizon + 1))
         ref_b[0:2] = xy
         ref_b[2] = s.reference_altitude
@@ -205,7 +214,7 @@ class SwitchedNMPC:
     # --- control -------------------------------------------------------------------------------
     def act(self, observation: np.ndarray) -> np.ndarray:
         if self.scenario is None:
-            raise RuntimeError("act() called before reset(scenario)")
+            raise RuntimeError("act() called before reset(briefing)")
         observation = np.asarray(observation, dtype=float)
         if observation.shape != (OBSERVATION_SIZE,):
             raise ValueError(f"observation must have shape ({OBSERVATION_SIZE},), got {observation.shape}")
@@ -223,9 +232,6 @@ class SwitchedNMPC:
         if self.solver == "rti" and self._z is not None:
             cost = self.ocp.cost_data(ref_b, ref_a, xi_value)
             z, ok, status = self.ocp.solve_qp(self._z, self._lin, cost, bounds)
-            if self._injected["qp"] > 0:
-                self._injected["qp"] -= 1
-                ok, status = False, "injected failure"
             if not (ok and np.all(np.isfinite(z))):
                 qp_failed = True
                 self.qp_failures += 1
@@ -236,9 +242,6 @@ class SwitchedNMPC:
             guess[self.ocp.layout.state_slice(0)] = x0_aug
             z_nlp, ok, status = self.ocp.solve_nlp(guess, ref_b, ref_a, xi_value, bounds)
             solver_used = "ipopt"
-            if self._injected["ipopt"] > 0:
-                self._injected["ipopt"] -= 1
-                ok, status = False, "injected failure"
             if ok and np.all(np.isfinite(z_nlp)):
                 z = z_nlp
             else:
@@ -263,9 +266,11 @@ class SwitchedNMPC:
         self._k += 1
         return action
 
-    def inject_failures(self, qp: int = 0, ipopt: int = 0) -> None:
-        """Treat the next ``qp`` QP solves and ``ipopt`` IPOPT solves as failed (to test fallbacks)."""
-        self._injected = {"qp": int(qp), "ipopt": int(ipopt)}
+    def diagnostics(self) -> dict:
+        """Solver figures of the episode so far: fallback counts and per-sample times (cold start excluded)."""
+        return {"qp_failures": self.qp_failures, "ipopt_failures": self.ipopt_failures,
+                "solve_times_ms": [1e3 * h.solve_time for h in self.history[1:]],
+                "feedback_times_ms": [1e3 * h.feedback_time for h in self.history[1:]]}
 
     @property
     def last_diagnostics(self) -> StepDiagnostics | None:

@@ -15,8 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from shiplanding_env import Scenario
-from shiplanding_env.env import OBSERVATION_SIZE
+from shiplanding_env import Briefing, Scenario
+from shiplanding_env.briefing import as_briefing
+from shiplanding_env.observation import PRIVILEGED
+
+OBSERVATION_SIZE = PRIVILEGED.size
 
 AGENT_FORMAT = "shiplanding-ppo-agent"
 AGENT_VERSION = 1
@@ -112,12 +115,14 @@ class PPOController:
             self._mean = np.asarray(rms.mean, dtype=np.float64)
             self._scale = 1.0 / np.sqrt(np.asarray(rms.var, dtype=np.float64) + normalizer.epsilon)
             self._clip = float(normalizer.clip_obs)
-        self.scenario: Scenario | None = None
+        self.briefing: Briefing | None = None
 
-    def reset(self, scenario: Scenario) -> None:
-        if not isinstance(scenario, Scenario):
-            raise ValueError(f"reset() needs a shiplanding_env.Scenario, got {type(scenario).__name__}")
-        self.scenario = scenario
+    def reset(self, briefing: Briefing | Scenario) -> None:
+        """A learned policy reads only its observations; the briefing is kept for inspection."""
+        self.briefing = as_briefing(briefing)
+
+    def diagnostics(self) -> dict:
+        return {}
 
     def normalize(self, observation: np.ndarray) -> np.ndarray:
         """The observation as the policy saw it in training (VecNormalize's formula)."""

@@ -8,12 +8,12 @@ import gymnasium as gym
 import numpy as np
 
 from controllers.base import Controller
-from shiplanding_env import Scenario
+from shiplanding_env import Landing, Scenario
 
 
 @dataclass
 class Episode:
-    """What happened in one episode: the final info and the sampled trajectory."""
+    """What happened in one episode: the final info, the sampled trajectory and the controller's diagnostics."""
 
     info: dict
     times: np.ndarray  # (T+1,) s
@@ -21,10 +21,13 @@ class Episode:
     deck_heights: np.ndarray  # (T+1,) m
     actions: np.ndarray  # (T, 4) applied inputs, physical units
     rewards: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    control_period: float = 0.1  # s, the env's
+    diagnostics: dict = field(default_factory=dict)  # controller.diagnostics() at the end
 
     @property
-    def landing(self) -> dict | None:
-        return self.info.get("landing")
+    def landing(self) -> Landing | None:
+        landing = self.info.get("landing")
+        return None if landing is None else Landing(**landing)
 
     @property
     def termination_reason(self) -> str:
@@ -34,14 +37,14 @@ class Episode:
 def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None = None) -> Episode:
     """Roll ``controller`` out on ``scenario`` in ShipLanding-v0 until it ends.
 
-    Without ``env``, the env is made with the controller's ``env_kwargs`` attribute if it
-    has one (the PPO agent's action mode).
+    Without ``env``, the env is made with the controller's ``env_kwargs`` (the PPO agent's
+    action mode). The controller is reset with the env's briefing.
     """
     own_env = env is None
-    env = env or gym.make("ShipLanding-v0", **getattr(controller, "env_kwargs", {}))
+    env = env or gym.make("ShipLanding-v0", **controller.env_kwargs)
     obs, _ = env.reset(options={"scenario": scenario})
-    controller.reset(scenario)
     raw = env.unwrapped
+    controller.reset(raw.briefing())
     times, states, decks, actions, rewards = [raw.time], [raw.state.copy()], [scenario.deck.height(raw.time)], [], []
     info: dict = {}
     while True:
@@ -55,4 +58,5 @@ def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None 
             break
     if own_env:
         env.close()
-    return Episode(info, np.array(times), np.array(states), np.array(decks), np.array(actions), np.array(rewards))
+    return Episode(info, np.array(times), np.array(states), np.array(decks), np.array(actions), np.array(rewards),
+                   raw.control_period, dict(controller.diagnostics()))

@@ -26,9 +26,3 @@ def xi(gamma_value: int) -> float:
     """``xi = |sgn(gamma)| (1 - sgn(gamma)) / 2``, eq. (20): 1 if gamma < 0, else 0."""
     s = sign(gamma_value)
     return abs(s) * (1 - s) / 2
-
-
-def switched_weights(gamma_value: int, q_b, q_a):
-    """``(Q_B,gamma, Q_A,gamma) = (xi Q_B, (1 - xi) Q_A)``, eqs. (18)-(19)."""
-    w = xi(gamma_value)
-    return w * q_b, (1.0 - w) * q_a

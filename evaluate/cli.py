@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="comma-separated controller names (default: %(default)s)")
     parser.add_argument("--episodes", type=int, default=50, help="episodes per controller (default: %(default)s)")
     parser.add_argument("--seed", type=int, default=0, help="suite seed (default: %(default)s)")
-    parser.add_argument("--suite", default="paper", help=f"one of {', '.join(SUITES)} (default: %(default)s)")
+    parser.add_argument("--suite", default="paper", help=f"one of {', '.join(sorted(SUITES))} (default: %(default)s)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                         help="worker processes (default: %(default)s)")
     parser.add_argument("--out", type=Path, default=Path("results"), help="output folder (default: %(default)s)")
@@ -56,7 +56,7 @@ def validate(args, parser) -> list[str]:
     if len(set(names)) != len(names):
         parser.error(f"--controllers lists a name twice: {args.controllers!r}")
     if args.suite not in SUITES:
-        parser.error(f"unknown suite {args.suite!r}; expected one of {list(SUITES)}")
+        parser.error(f"unknown suite {args.suite!r}; expected one of {sorted(SUITES)}")
     if args.episodes <= 0:
         parser.error(f"--episodes must be a positive integer, got {args.episodes}")
     if args.jobs <= 0:
@@ -104,7 +104,7 @@ def main(argv=None) -> int:
     if args.save_trajectories:
         trajectory_dir = args.out / "trajectories"
         trajectory_dir.mkdir(exist_ok=True)
-    tasks = [Task(name, args.suite, args.seed, i, s.to_dict(), str(trajectory_dir) if trajectory_dir else None)
+    tasks = [Task(name, args.suite, args.seed, i, s, str(trajectory_dir) if trajectory_dir else None)
              for name in names for i, s in enumerate(scenarios)]
     try:
         run(tasks, args.out, args.jobs, progress=not args.no_progress)

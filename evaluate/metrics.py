@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from controllers.rollout import Episode
-from shiplanding_env import QuadrotorParams, Scenario, landing_report
+from shiplanding_env import QuadrotorParams
 
 LANDING_FIGURES = ("peak_time_error", "peak_height_error", "impact_velocity", "horizontal_speed", "offset", "tilt")
 """Keys of ``info["landing"]`` that go into the episode table."""
@@ -40,20 +40,20 @@ def control_effort(actions: np.ndarray, dt: float, params: QuadrotorParams) -> f
     return float(dt * np.sum(scaled**2))
 
 
-def episode_figures(episode: Episode, params: QuadrotorParams, control_period: float) -> dict:
-    """One row of ``episodes.csv`` (without the bookkeeping columns)."""
+def episode_figures(episode: Episode, params: QuadrotorParams) -> dict:
+    """One row of ``episodes.csv`` (without the bookkeeping columns); control effort at the episode's period."""
     landing = episode.landing
     row = {
         "termination_reason": episode.termination_reason,
-        "success": bool(landing and landing["success"]),
+        "success": bool(landing and landing.success),
         "touched_deck": landing is not None,
-        "on_pad": bool(landing and landing["on_pad"]),
-        "time_to_land": float(landing["time"]) if landing else math.nan,
+        "on_pad": bool(landing and landing.on_pad),
+        "time_to_land": landing.time if landing else math.nan,
         "steps": int(len(episode.actions)),
-        "control_effort": control_effort(episode.actions, control_period, params),
+        "control_effort": control_effort(episode.actions, episode.control_period, params),
     }
     for key in LANDING_FIGURES:
-        row[key] = float(landing[key]) if landing else math.nan
+        row[key] = float(getattr(landing, key)) if landing else math.nan
     return row
 
 
@@ -62,17 +62,12 @@ def landing_summary(episodes: list[Episode]) -> dict:
     touched = [e.landing for e in episodes if e.landing is not None]
 
     def median_abs(key: str) -> float:
-        return float(np.median([abs(l[key]) for l in touched])) if touched else math.nan
+        return float(np.median([abs(getattr(l, key)) for l in touched])) if touched else math.nan
 
     return {
         "episodes": len(episodes),
-        "success_rate": float(np.mean([bool(e.landing and e.landing["success"]) for e in episodes])),
+        "success_rate": float(np.mean([bool(e.landing and e.landing.success) for e in episodes])),
         "median_abs_peak_height_error": median_abs("peak_height_error"),
         "median_abs_impact_velocity": median_abs("impact_velocity"),
         "median_abs_peak_time_error": median_abs("peak_time_error"),
     }
-
-
-def recompute_landing(times: np.ndarray, states: np.ndarray, scenario: Scenario, params: QuadrotorParams) -> dict:
-    """Landing figures from a saved trajectory whose last sample is the touchdown."""
-    return landing_report(np.asarray(states)[-1], float(np.asarray(times)[-1]), scenario, params)

@@ -33,7 +33,7 @@ def _vertical(ax, ep: Episode, scenario: Scenario, switch_time: float | None) ->
     if switch_time is not None:
         ax.axvline(switch_time, color="tab:purple", ls="-.", lw=1, label="reference switch")
     if ep.landing:
-        ax.axvline(ep.landing["time"], color="tab:orange", lw=1, label="touchdown")
+        ax.axvline(ep.landing.time, color="tab:orange", lw=1, label="touchdown")
     ax.set_ylabel("z [m]")
     ax.legend(loc="upper right", fontsize=7)
 
@@ -104,7 +104,7 @@ def make_figures(out: Path) -> dict:
     fig.savefig(out / "paper_figures.png", dpi=100)
     plt.close(fig)
     save_render(out, scenario)
-    return {"landing": episode.landing, "termination_reason": episode.termination_reason, "switch_time": switch,
+    return {"landing": episode.landing.to_dict() if episode.landing else None, "termination_reason": episode.termination_reason, "switch_time": switch,
             "qp_failures": controller.qp_failures, "ipopt_failures": controller.ipopt_failures}
 
 

@@ -36,9 +36,10 @@ def main(argv=None) -> None:
                              (f"{args.seeds} seeds", seeded_scenarios(args.seeds, args.first_seed))):
         episodes, qp_fail, ipopt_fail = [], 0, 0
         for scenario in scenarios:
-            episodes.append(run_episode(controller, scenario))
-            qp_fail += getattr(controller, "qp_failures", 0)
-            ipopt_fail += getattr(controller, "ipopt_failures", 0)
+            episode = run_episode(controller, scenario)
+            episodes.append(episode)
+            qp_fail += episode.diagnostics.get("qp_failures", 0)
+            ipopt_fail += episode.diagnostics.get("ipopt_failures", 0)
         rows.append((label, landing_summary(episodes), qp_fail, ipopt_fail))
     print(f"controller {args.controller!r}, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}")
     print(f"{'set':<16}{'success':>9}{'med |dh| m':>12}{'med |v_imp| m/s':>17}{'med |dt| s':>12}"

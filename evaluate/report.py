@@ -18,17 +18,11 @@ from evaluate.stats import describe, wilson_interval  # noqa: E402
 TABLE_FIGURES = ("abs_peak_time_error", "peak_height_error", "abs_impact_velocity", "offset", "time_to_land")
 
 
-def _number(value: str) -> float:
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        return math.nan
-
-
 def _figure_values(rows: list[dict], key: str) -> list[float]:
+    """The figure ``key`` of each typed row (``abs_x``: |x|)."""
     if key.startswith("abs_"):
-        return [abs(_number(r[key[4:]])) for r in rows]
-    return [_number(r[key]) for r in rows]
+        return [abs(r[key[4:]]) for r in rows]
+    return [r[key] for r in rows]
 
 
 def summarise(rows: list[dict], controllers: list[str]) -> dict:
@@ -36,9 +30,9 @@ def summarise(rows: list[dict], controllers: list[str]) -> dict:
     summary = {}
     for name in controllers:
         mine = [r for r in rows if r["controller"] == name]
-        successes = sum(r["success"] == "True" for r in mine)
+        successes = sum(r["success"] for r in mine)
         low, high = wilson_interval(successes, len(mine))
-        touched = [r for r in mine if r["touched_deck"] == "True"]
+        touched = [r for r in mine if r["touched_deck"]]
         summary[name] = {
             "episodes": len(mine),
             "success_rate": successes / len(mine) if mine else math.nan,
@@ -46,8 +40,8 @@ def summarise(rows: list[dict], controllers: list[str]) -> dict:
             "touchdowns": len(touched),
             "termination_reasons": {reason: sum(r["termination_reason"] == reason for r in mine)
                                     for reason in sorted({r["termination_reason"] for r in mine})},
-            "qp_failures": int(sum(_number(r["qp_failures"]) for r in mine)),
-            "ipopt_failures": int(sum(_number(r["ipopt_failures"]) for r in mine)),
+            "qp_failures": int(sum(r["qp_failures"] for r in mine)),
+            "ipopt_failures": int(sum(r["ipopt_failures"] for r in mine)),
             "figures": {key: describe(_figure_values(touched, key)) for key in SUMMARY_FIGURES},
         }
     return summary
@@ -98,7 +92,7 @@ def plot_distributions(rows: list[dict], controllers: list[str], out: Path) -> P
         data = []
         for name in controllers:
             values = [v for v in _figure_values([r for r in rows if r["controller"] == name and
-                                                 r["touched_deck"] == "True"], key) if np.isfinite(v)]
+                                                 r["touched_deck"]], key) if np.isfinite(v)]
             data.append(values if values else [math.nan])
         ax.boxplot(data, showfliers=False)
         ax.set_xticks(range(1, len(controllers) + 1), controllers)
@@ -121,7 +115,7 @@ def plot_example_trajectories(episodes: dict, scenario, out: Path) -> Path:
     for name, ep in episodes.items():
         line, = ax.plot(ep.times, ep.states[:, 2], label=f"{name}: quadrotor z")
         if ep.landing:
-            ax.plot(ep.landing["time"], ep.states[-1, 2], "o", color=line.get_color())
+            ax.plot(ep.landing.time, ep.states[-1, 2], "o", color=line.get_color())
     ax.set_xlabel("t [s]")
     ax.set_ylabel("z [m]")
     ax.set_title("The same scenario for every controller (dots: touchdown)", fontsize=10)
@@ -135,13 +129,13 @@ def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Pat
               ("encounter_period", "encounter period [s]"), ("peak_deck_speed", "peak deck speed [m/s]"))
     fig, axes = plt.subplots(1, len(params), figsize=(14, 3.5), sharey=True)
     for ax, (key, label) in zip(axes, params):
-        values = np.array([_number(r[key]) for r in rows])
+        values = np.array([r[key] for r in rows], dtype=float)
         edges = np.unique(np.quantile(values, np.linspace(0, 1, 6)))
         centres = 0.5 * (edges[1:] + edges[:-1])
         for name in controllers:
             mine = [r for r in rows if r["controller"] == name]
-            x = np.array([_number(r[key]) for r in mine])
-            ok = np.array([r["success"] == "True" for r in mine])
+            x = np.array([r[key] for r in mine], dtype=float)
+            ok = np.array([r["success"] for r in mine])
             bins = np.clip(np.digitize(x, edges[1:-1]), 0, len(centres) - 1)
             rate = [100 * ok[bins == b].mean() if np.any(bins == b) else np.nan for b in range(len(centres))]
             ax.plot(centres, rate, marker="o", label=name)

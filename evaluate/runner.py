@@ -16,9 +16,12 @@ from run to run.
   env's ``info["landing"]``;
 * ``time_to_land`` [s], ``control_effort`` [s] (see :func:`evaluate.metrics.control_effort`),
   ``steps``, ``qp_failures``, ``ipopt_failures`` (NMPC solver fallbacks in the episode);
-* the scenario: ``amplitude`` [m], ``wavenumber`` [rad/m], ``wave_direction_deg``,
-  ``vessel_speed`` [m/s], ``vessel_heading_deg``, ``encounter_period`` [s], ``phase``
-  [rad], ``peak_deck_speed`` [m/s].
+* the scenario (:meth:`shiplanding_env.Scenario.describe`): ``components`` (wave components),
+  ``amplitude`` [m], ``wavenumber`` [rad/m], ``wave_direction_deg``, ``phase`` [rad] (of the
+  dominant component), ``crest_height`` [m], ``vessel_speed`` [m/s], ``vessel_heading_deg``,
+  ``encounter_period`` [s], ``peak_deck_speed`` [m/s], ``dominant_wave_speed`` [m/s], ``deck_model``.
+
+:func:`read_rows` gives the rows back typed (bools, ints, floats; empty cells as nan).
 
 ``timings.csv``: ``episode_wall_s`` and, for the NMPC, the median and max per-sample solve
 time (feedback + preparation) and feedback time in ms, cold-start sample excluded.
@@ -41,12 +44,15 @@ from evaluate.metrics import LANDING_FIGURES, episode_figures
 from evaluate.suites import scenario_parameters
 from shiplanding_env import Scenario
 
+SCENARIO_COLUMNS = tuple(Scenario().describe())
 EPISODE_COLUMNS = (
     "controller", "suite", "seed", "episode", "termination_reason", "success", "touched_deck", "on_pad",
     *LANDING_FIGURES, "time_to_land", "control_effort", "steps", "qp_failures", "ipopt_failures",
-    "amplitude", "wavenumber", "wave_direction_deg", "vessel_speed", "vessel_heading_deg", "encounter_period",
-    "phase", "peak_deck_speed",
+    *SCENARIO_COLUMNS,
 )
+_TEXT_COLUMNS = {"controller", "suite", "termination_reason", "deck_model"}
+_BOOL_COLUMNS = {"success", "touched_deck", "on_pad"}
+_INT_COLUMNS = {"seed", "episode", "steps", "qp_failures", "ipopt_failures", "components"}
 TIMING_COLUMNS = ("controller", "episode", "episode_wall_s", "solve_median_ms", "solve_max_ms",
                   "feedback_median_ms", "feedback_max_ms")
 
@@ -57,7 +63,7 @@ class Task:
     suite: str
     seed: int
     episode: int
-    scenario: dict
+    scenario: Scenario
     trajectory_dir: str | None
 
 
@@ -78,21 +84,20 @@ def run_task(task: Task) -> tuple[dict, dict]:
     if task.controller not in _CONTROLLERS:
         _CONTROLLERS[task.controller] = controllers.make(task.controller)
     controller = _CONTROLLERS[task.controller]
-    scenario = Scenario(**task.scenario)
+    scenario = task.scenario
     start = time.perf_counter()
     episode = run_episode(controller, scenario)
     wall = time.perf_counter() - start
     from shiplanding_env import QuadrotorParams
 
-    params = getattr(controller, "quadrotor", None) or QuadrotorParams()
+    diagnostics = episode.diagnostics
     row = {"controller": task.controller, "suite": task.suite, "seed": task.seed, "episode": task.episode,
-           **episode_figures(episode, params, 0.1),
-           "qp_failures": getattr(controller, "qp_failures", 0),
-           "ipopt_failures": getattr(controller, "ipopt_failures", 0),
+           **episode_figures(episode, QuadrotorParams()),
+           "qp_failures": int(diagnostics.get("qp_failures", 0)),
+           "ipopt_failures": int(diagnostics.get("ipopt_failures", 0)),
            **scenario_parameters(scenario)}
-    history = getattr(controller, "history", None) or []
-    solve = np.array([h.solve_time for h in history[1:]]) * 1e3
-    feedback = np.array([h.feedback_time for h in history[1:]]) * 1e3
+    solve = np.asarray(diagnostics.get("solve_times_ms", []), dtype=float)
+    feedback = np.asarray(diagnostics.get("feedback_times_ms", []), dtype=float)
     timing = {"controller": task.controller, "episode": task.episode, "episode_wall_s": round(wall, 4),
               "solve_median_ms": float(np.median(solve)) if solve.size else math.nan,
               "solve_max_ms": float(solve.max()) if solve.size else math.nan,
@@ -108,12 +113,30 @@ def run_task(task: Task) -> tuple[dict, dict]:
     return row, timing
 
 
-def read_rows(path: Path) -> list[dict]:
-    """The complete rows of a results CSV (a row cut short by a hard kill is dropped)."""
+def _typed(key: str, value: str):
+    if key in _TEXT_COLUMNS:
+        return value
+    if key in _BOOL_COLUMNS:
+        if value not in ("True", "False"):
+            raise ValueError(f"column {key!r} holds {value!r}, expected True or False")
+        return value == "True"
+    if key in _INT_COLUMNS:
+        return int(value)
+    return float(value) if value != "" else math.nan
+
+
+def read_rows(path: Path, typed: bool = True) -> list[dict]:
+    """The complete rows of a results CSV (a row cut short by a hard kill is dropped), typed by column."""
     if not path.exists():
         return []
     with open(path, newline="") as f:
-        return [r for r in csv.DictReader(f) if None not in r.values() and None not in r]
+        rows = [r for r in csv.DictReader(f) if None not in r.values() and None not in r]
+    if not typed:
+        return rows
+    try:
+        return [{k: _typed(k, v) for k, v in r.items()} for r in rows]
+    except ValueError as err:
+        raise ValueError(f"{path}: {err}") from None
 
 
 def _append(path: Path, columns, row: dict) -> None:
@@ -132,7 +155,7 @@ def _format(row: dict) -> dict:
 
 
 def _sort_file(path: Path, columns) -> None:
-    rows = read_rows(path)
+    rows = read_rows(path, typed=False)
     rows.sort(key=lambda r: (r["controller"], int(r["episode"])))
     tmp = path.with_suffix(".tmp")
     with open(tmp, "w", newline="") as f:

@@ -1,16 +1,28 @@
-"""shiplanding_env: a quadrotor landing on a heaving vessel at a wave peak (Gymnasium)."""
+"""shiplanding_env: a quadrotor landing on a heaving vessel at a wave peak (Gymnasium).
+
+The world has seams, each a small interface with the paper's piece as its first
+implementation: the sea (:class:`Sea`, a sum of wave components), the deck model
+(:class:`PointFloatDeck`), disturbances (:mod:`shiplanding_env.disturbances`), scenario
+samplers (:mod:`shiplanding_env.samplers`), the reward (:class:`RewardWeights`), the
+observation spec (:mod:`shiplanding_env.observation`) and the controller's
+:class:`Briefing`. See ``docs/extending.md``.
+"""
 
 from gymnasium.envs.registration import register, registry
 
-from shiplanding_env.landing import SuccessThresholds, landing_report
+from shiplanding_env.briefing import Briefing
+from shiplanding_env.landing import Landing, SuccessThresholds, landing_report
 from shiplanding_env.params import GRAVITY, QuadrotorParams
-from shiplanding_env.scenario import Scenario, sample_paper_scenario
-from shiplanding_env.sea import DeckMotion, MonochromaticWave, Vessel
+from shiplanding_env.reward import RewardWeights
+from shiplanding_env.samplers import ScenarioSampler, UniformScenarioSampler, make_sampler, sample_paper_scenario
+from shiplanding_env.scenario import Scenario, StartState
+from shiplanding_env.sea import DeckMotion, MonochromaticWave, PointFloatDeck, Sea, Vessel, WaveComponents
 
 __all__ = [
-    "GRAVITY", "DeckMotion", "MonochromaticWave", "QuadrotorParams", "Scenario",
-    "SuccessThresholds", "Vessel", "landing_report", "sample_paper_scenario",
-    "ShipLandingEnv", "MAX_EPISODE_STEPS",
+    "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
+    "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
+    "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
+    "sample_paper_scenario", "ShipLandingEnv", "MAX_EPISODE_STEPS",
 ]
 __version__ = "0.1.0"
 

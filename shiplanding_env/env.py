@@ -2,35 +2,33 @@
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
+import copy
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
 from shiplanding_env import simulator as sim
+from shiplanding_env.briefing import Briefing
+from shiplanding_env.disturbances import Disturbance, disturbance_rng
+from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.landing import SuccessThresholds, landing_report
+from shiplanding_env.observation import PRIVILEGED
 from shiplanding_env.params import QuadrotorParams
-from shiplanding_env.scenario import Scenario, sample_paper_scenario
+from shiplanding_env.reward import RewardWeights, landing_reward, reward_terms, terminal_reward
+from shiplanding_env.samplers import ScenarioSampler, make_sampler
+from shiplanding_env.scenario import Scenario
 
-OBSERVATION_NAMES = (
-    "x_rel", "y_rel", "z_rel", "vx_rel", "vy_rel", "vz_rel", "roll", "pitch", "yaw",
-    "p", "q", "r", "deck_heave", "deck_heave_rate", "time_to_peak", "encounter_period",
-    "wave_amplitude", "gear_clearance",
-)
-OBSERVATION_SIZE = len(OBSERVATION_NAMES)
-_OBS_LOW = np.array([-25, -25, -10, -20, -20, -25, -1.3, -1.3, -math.pi, -30, -30, -30,
-                     -3, -25, 0, 0, 0, -1], dtype=np.float32)
-_OBS_HIGH = np.array([25, 25, 25, 20, 20, 25, 1.3, 1.3, math.pi, 30, 30, 30,
-                      3, 25, 60, 60, 3, 25], dtype=np.float32)
+OBSERVATION_NAMES = PRIVILEGED.names
+OBSERVATION_SIZE = PRIVILEGED.size
+_OBS_LOW, _OBS_HIGH = PRIVILEGED.low, PRIVILEGED.high
 
 MAX_HORIZONTAL_DISTANCE = 20.0
 MAX_ALTITUDE = 20.0
 MAX_SPEED = 15.0
 MAX_ROLL_PITCH = 1.2
 MAX_BODY_RATE = 25.0
+ENVELOPE = (MAX_HORIZONTAL_DISTANCE, MAX_ALTITUDE, MAX_SPEED, MAX_ROLL_PITCH, MAX_BODY_RATE)
 
 ACTION_MODES = ("torques", "attitude")
 MAX_TILT_COMMAND = 0.4
@@ -40,33 +38,9 @@ MAX_YAW_RATE_COMMAND = 1.0
 ATTITUDE_GAINS = np.array([150.0, 20.0, 10.0])
 """Inner loop of the attitude mode: angle gain (1/s^2), rate gain (1/s), yaw-rate gain (1/s)."""
 
-TIME_PENALTY = 0.01
-LANDING_BONUS = 10.0
-SUCCESS_BONUS = 10.0
-CRASH_PENALTY = 10.0
-WATER_PENALTY = 30.0
-"""Touching the sea off the deck: the costliest way to end (PPO swooped low over the wave crests)."""
-IMPACT_PENALTY = 5.0
-"""Per m/s of |impact_velocity| (capped at 2 m/s), subtracted at touchdown on the pad."""
-PEAK_HEIGHT_PENALTY = 20.0
-"""Per m of peak_height_error (capped at 0.5 m), subtracted at touchdown on the pad."""
-SLIDE_PENALTY = 5.0
-"""Per m/s of horizontal speed relative to the vessel (capped at 2 m/s), subtracted at touchdown
-on the pad: without it PPO learnt to swoop onto the pad at 2-4 m/s to catch the first peak."""
+__all__ = ["ShipLandingEnv", "OBSERVATION_NAMES", "OBSERVATION_SIZE", "ACTION_MODES", "landing_reward"]
 
-
-def landing_reward(landing: dict) -> float:
-    """The touchdown term of the reward (see the env docstring)."""
-    if not landing["on_pad"]:
-        return -CRASH_PENALTY
-    reward = (LANDING_BONUS - IMPACT_PENALTY * min(abs(landing["impact_velocity"]), 2.0)
-              - PEAK_HEIGHT_PENALTY * min(landing["peak_height_error"], 0.5)
-              - SLIDE_PENALTY * min(landing["horizontal_speed"], 2.0))
-    return reward + (SUCCESS_BONUS if landing["success"] else 0.0)
-
-
-class ShipLandingEnv(gym.Env):
-    r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wave peak.
+_DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wave peak.
 
     ## Description
 
@@ -123,22 +97,7 @@ class ShipLandingEnv(gym.Env):
 
     ``Box(18,)``, float32. Relative quantities are quadrotor minus vessel/deck.
 
-    | Num | Observation                                   | Min   | Max  | Unit  |
-    |-----|-----------------------------------------------|-------|------|-------|
-    | 0-1 | x, y of the centroid relative to pad centre   | -25   | 25   | m     |
-    | 2   | z of the centroid above the deck              | -10   | 25   | m     |
-    | 3-4 | horizontal velocity relative to the vessel    | -20   | 20   | m/s   |
-    | 5   | vertical velocity relative to the deck        | -25   | 25   | m/s   |
-    | 6-7 | roll, pitch                                   | -1.3  | 1.3  | rad   |
-    | 8   | yaw, wrapped to [-pi, pi)                     | -pi   | pi   | rad   |
-    | 9-11| body rates p, q, r                            | -30   | 30   | rad/s |
-    | 12  | deck heave (height about its mean)            | -3    | 3    | m     |
-    | 13  | deck heave rate                               | -25   | 25   | m/s   |
-    | 14  | time to the next deck peak                    | 0     | 60   | s     |
-    | 15  | encounter period T_max (13)                   | 0     | 60   | s     |
-    | 16  | wave amplitude A (crest above the mean deck)  | 0     | 3    | m     |
-    | 17  | landing-gear clearance above the deck or the  | -1    | 25   | m     |
-    |     | water beneath it (what an altimeter reads)    |       |      |       |
+    {observation_table}
 
     Values are clipped to these bounds (only a terminal observation can reach them).
     ``env.unwrapped.state`` is the full 12-d inertial state and ``env.unwrapped.time``
@@ -158,12 +117,16 @@ class ShipLandingEnv(gym.Env):
     (``v_xy`` the horizontal speed relative to the vessel), and off
     the pad ``-10``; touching the water gives ``-30`` and leaving the flight envelope ``-10``.
 
+    Every weight is a field of :class:`~shiplanding_env.reward.RewardWeights` (the
+    ``reward_weights`` argument); ``info["reward_terms"]`` gives each step's ``shaping``
+    (``Phi(s') - Phi(s)``), ``time`` and ``terminal`` terms, which sum to the reward.
+
     ## Starting State
 
     ``reset()`` samples a :class:`Scenario` with
-    :func:`~shiplanding_env.scenario.sample_paper_scenario` (the paper's sea, vessel and
+    :class:`~shiplanding_env.samplers.PaperSampler` (the paper's sea, vessel and
     ``A_ref`` with randomised wave vector, amplitude, phase, vessel velocity and a
-    hovering start 2-4 m away and 2-3 m up). ``reset(options={"scenario": s})`` uses
+    hovering start 2-4 m away and 2-3 m up). ``reset(options={{"scenario": s}})`` uses
     ``s`` exactly.
 
     ## Episode End
@@ -173,7 +136,8 @@ class ShipLandingEnv(gym.Env):
     * ``"touchdown"``: the landing gear touched the deck; ``info["landing"]`` holds
       ``time``, ``peak_time_error``, ``peak_height_error``, ``impact_velocity``,
       ``horizontal_speed``, ``offset``, ``tilt``, ``on_pad``, ``success``
-      (success: on the pad, ``|impact_velocity| <= 1 m/s``, tilt <= 15 deg).
+      (success: on the pad, ``|impact_velocity| <= 1 m/s``, tilt <= 15 deg): the fields of
+      :class:`~shiplanding_env.landing.Landing` as a dict (``Landing(**info["landing"])``).
     * ``"water"``: the landing gear touched the sea off the deck.
     * ``"arena"`` (more than 20 m from the vessel horizontally or above 20 m),
       ``"speed"`` (over 15 m/s), ``"tilt"`` (|roll| or |pitch| over 1.2 rad),
@@ -187,24 +151,33 @@ class ShipLandingEnv(gym.Env):
     ```python
     gymnasium.make("ShipLanding-v0", render_mode=None, control_period=0.1, substeps=5,
                    quadrotor=QuadrotorParams(), thresholds=SuccessThresholds(),
-                   scenario_sampler=sample_paper_scenario, normalize_actions=False,
-                   action_mode="torques")
+                   scenario_sampler="paper-distribution", normalize_actions=False,
+                   action_mode="torques", reward_weights=RewardWeights(), disturbance=None)
     ```
 
     * ``control_period``: seconds between actions (0.1 s, the paper's Ts).
     * ``substeps``: RK4 steps per control period.
     * ``quadrotor``: :class:`QuadrotorParams` (Table 1 plus rotor limits, drag, gear).
     * ``thresholds``: :class:`SuccessThresholds` for ``info["landing"]["success"]``.
-    * ``scenario_sampler``: ``rng -> Scenario`` used by ``reset`` without a scenario.
+    * ``scenario_sampler``: what ``reset`` draws scenarios from: a registered name
+      (``shiplanding_env.samplers.available_samplers()``), a ``ScenarioSampler`` or a plain
+      ``rng -> Scenario`` callable (default ``"paper-distribution"``).
+    * ``reward_weights``: :class:`~shiplanding_env.reward.RewardWeights` (the reward above).
+    * ``disturbance``: a :class:`~shiplanding_env.disturbances.Disturbance` (external wrench,
+      observation noise, actuator effects; none in v0).
     * ``normalize_actions``: actions in [-1, 1] instead of physical units.
     * ``action_mode``: ``"torques"`` (the paper's input) or ``"attitude"`` (see Action Space).
 
     ## Version History
 
-    * v0: initial version.
-    """
+    * v0: initial version (the paper's benchmark; golden outputs in ``tests/data`` guard it)."""
+
+
+class ShipLandingEnv(gym.Env):
+    __doc__ = _DOC.format(observation_table=PRIVILEGED.markdown_table().replace("\n", "\n    "))
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    observation_spec = PRIVILEGED
 
     def __init__(
         self,
@@ -213,9 +186,11 @@ class ShipLandingEnv(gym.Env):
         substeps: int = 5,
         quadrotor: QuadrotorParams | None = None,
         thresholds: SuccessThresholds | None = None,
-        scenario_sampler: Callable[[np.random.Generator], Scenario] = sample_paper_scenario,
+        scenario_sampler: str | ScenarioSampler | Any = "paper-distribution",
         normalize_actions: bool = False,
         action_mode: str = "torques",
+        reward_weights: RewardWeights | None = None,
+        disturbance: Disturbance | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -234,78 +209,101 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if not isinstance(normalize_actions, bool):
             raise ValueError(f"normalize_actions must be True or False, got {normalize_actions!r}")
-        if not callable(scenario_sampler):
-            raise ValueError(f"scenario_sampler must be callable(rng) -> Scenario, got {scenario_sampler!r}")
+        if reward_weights is not None and not isinstance(reward_weights, RewardWeights):
+            raise ValueError(f"reward_weights must be a RewardWeights, got {type(reward_weights).__name__}")
+        if disturbance is not None and not isinstance(disturbance, Disturbance):
+            raise ValueError(f"disturbance must be a shiplanding_env.disturbances.Disturbance, "
+                             f"got {type(disturbance).__name__}")
 
         self.render_mode = render_mode
         self.control_period = float(control_period)
         self.substeps = int(substeps)
         self.quadrotor = quadrotor or QuadrotorParams()
         self.thresholds = thresholds or SuccessThresholds()
-        self.scenario_sampler = scenario_sampler
+        self.scenario_sampler = make_sampler(scenario_sampler)
+        self.reward_weights = reward_weights or RewardWeights()
+        # Each env owns its disturbance's state (SyncVectorEnv hands every sub-env the same kwargs).
+        self.disturbance = copy.deepcopy(disturbance)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.control_period)}
 
         self.action_mode = action_mode
-        self._mode = sim.MODE_ATTITUDE if action_mode == "attitude" else sim.MODE_TORQUES
         low, high = self.quadrotor.input_box()
         self.normalize_actions = normalize_actions or action_mode == "attitude"
-        self._action_offset = 0.5 * (high + low)
-        self._action_scale = 0.5 * (high - low)
+        self.action_offset = 0.5 * (high + low)
+        self.action_scale = 0.5 * (high - low)
         if action_mode == "attitude":
             hover = self.quadrotor.hover_thrust
-            self._action_offset = np.array([hover, 0.0, 0.0, 0.0])
-            self._action_scale = np.array([hover, MAX_TILT_COMMAND, MAX_TILT_COMMAND, MAX_YAW_RATE_COMMAND])
+            self.action_offset = np.array([hover, 0.0, 0.0, 0.0])
+            self.action_scale = np.array([hover, MAX_TILT_COMMAND, MAX_TILT_COMMAND, MAX_YAW_RATE_COMMAND])
         if self.normalize_actions:
-            self.action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+            self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
         else:
-            self.action_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
-        self.observation_space = spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
+            self.action_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+        self.observation_space = self.observation_spec.space()
 
-        self._constants = self.quadrotor.dynamics_constants()
-        self._mix = self.quadrotor.mixing_matrix()
-        self._mix_inv = np.linalg.inv(self._mix)
-        self._w_lo, self._w_hi = self.quadrotor.squared_rotor_speed_bounds()
-        self._h = self.control_period / self.substeps
-        self._limits = np.array([MAX_HORIZONTAL_DISTANCE, MAX_ALTITUDE, MAX_SPEED,
-                                 MAX_ROLL_PITCH, MAX_BODY_RATE])
+        self.constants = self.quadrotor.dynamics_constants()
+        mode = sim.MODE_ATTITUDE if action_mode == "attitude" else sim.MODE_TORQUES
+        self.model = sim.model_array(self.quadrotor, self.control_period, self.substeps, mode, ATTITUDE_GAINS,
+                                     ENVELOPE, self.reward_weights.shaping_array())
         self._applied = np.zeros(4)
+        self._wrench = np.zeros(WRENCH_SIZE)
         self._work = np.zeros(sim.WORK_SIZE)
-        self._obs = np.zeros(sim.OBS_SIZE, dtype=np.float32)
+        self._obs = np.zeros(self.observation_spec.size, dtype=np.float32)
+        self._noise_rng: np.random.Generator | None = None
         self.scenario: Scenario | None = None
-        self.state = np.zeros(12)
+        self.state = np.zeros(STATE_SIZE)
         self.time = 0.0
+        self._world = np.zeros(0)
         self._potential = 0.0
         self._done = True
         self._renderer = None
 
+    def physical_action(self, action: np.ndarray) -> np.ndarray:
+        """The action in the paper's units (``[f_t, tau_x, tau_y, tau_z]`` or the attitude command)."""
+        return self.action_offset + self.action_scale * action if self.normalize_actions else action
+
+    def briefing(self) -> Briefing:
+        """What a controller may know about this episode at reset (privileged: the true scenario)."""
+        if self.scenario is None:
+            raise RuntimeError("briefing() called before reset()")
+        return Briefing.privileged(self.scenario, self.quadrotor, self.control_period)
+
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        if seed is not None or self._noise_rng is None:
+            self._noise_rng = disturbance_rng(self.np_random)
         options = dict(options or {})
         scenario = options.pop("scenario", None)
         if options:
             raise ValueError(f"unknown reset option(s) {sorted(options)}; expected only 'scenario'")
         if scenario is None:
-            scenario = self.scenario_sampler(self.np_random)
+            scenario = self.scenario_sampler.sample(self.np_random)
         if not isinstance(scenario, Scenario):
             raise ValueError(f"options['scenario'] must be a shiplanding_env.Scenario, got {type(scenario).__name__}")
         self.scenario = scenario
-        self._sea = sim.sea_array(scenario, self.quadrotor)
+        self._world = scenario.world_array(self.quadrotor.gear_height)
         self.state = scenario.initial_state()
         self.time = 0.0
-        limit, self._potential = sim.observe(self.state, 0.0, self._sea, _OBS_LOW, _OBS_HIGH,
-                                             self._limits, self._obs)
+        limit, self._potential = sim.observe(self.state, 0.0, self._world, self.model, _OBS_LOW, _OBS_HIGH,
+                                             self._obs, self._work)
         if limit != sim.LIMIT_NONE:
             raise ValueError(
                 f"scenario starts outside the flight envelope ({sim.LIMIT_REASONS[limit]}): "
-                f"quad_position={scenario.quad_position}, vessel_position={scenario.vessel_position}"
+                f"start position={scenario.start.position}, vessel position={scenario.vessel.position}"
             )
-        gap, _ = sim._contact_gap(self.state, 0.0, self._sea)
+        gap, _ = sim.contact_gap(self.state, 0.0, self._world)
         if gap <= 0.0:
             raise ValueError(f"scenario starts with the landing gear touching the surface: {scenario!r}")
+        if self.disturbance is not None:
+            self.disturbance.reset(0, self._noise_rng, scenario)
         self._done = False
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), {"time": 0.0, "scenario": scenario}
+        return self._observation(), {"time": 0.0, "scenario": scenario}
+
+    def _observation(self) -> np.ndarray:
+        obs = self._obs.copy()
+        return obs if self.disturbance is None else self.disturbance.observation(0, obs)
 
     def step(self, action):
         if self._done:
@@ -319,36 +317,41 @@ class ShipLandingEnv(gym.Env):
                 ) from None
         if action.shape != (4,):
             raise ValueError(f"action must have shape (4,) [f_t, tau_x, tau_y, tau_z], got shape {action.shape}")
-        if self.normalize_actions:
-            action = self._action_offset + self._action_scale * action
-        contact, self.time = sim.advance(self.state, self.time, action, self._applied, self._constants,
-                                         self._mix, self._mix_inv, self._w_lo, self._w_hi, self._sea,
-                                         self.substeps, self._h, self._mode, ATTITUDE_GAINS, self._work)
+        action = self.physical_action(action)
+        if self.disturbance is not None:
+            action = self.disturbance.action(0, action)
+            self._wrench[:] = 0.0
+            self.disturbance.wrench(0, self.time, self.state, self._wrench)
+        contact, self.time = sim.advance(self.state, self.time, action, self._wrench, self._applied, self.constants,
+                                         self.model, self._world, self._work)
         if contact == sim.INVALID_ACTION:
             raise ValueError(f"action must be finite, got {action!r}")
-        limit, potential = sim.observe(self.state, self.time, self._sea, _OBS_LOW, _OBS_HIGH,
-                                       self._limits, self._obs)
-        reward = potential - self._potential - TIME_PENALTY
+        limit, potential = sim.observe(self.state, self.time, self._world, self.model, _OBS_LOW, _OBS_HIGH,
+                                       self._obs, self._work)
+        weights = self.reward_weights
+        shaping = potential - self._potential
+        reward = shaping - weights.time_penalty
         self._potential = potential
         info = {"time": self.time, "applied_action": self._applied.copy()}
-        terminated = True
+        reason, landing = None, None
         if contact == sim.CONTACT_DECK:
+            reason = "touchdown"
             landing = landing_report(self.state, self.time, self.scenario, self.quadrotor, self.thresholds)
-            info["termination_reason"] = "touchdown"
-            info["landing"] = landing
-            reward += landing_reward(landing)
+            info["landing"] = landing.to_dict()
         elif contact == sim.CONTACT_WATER:
-            info["termination_reason"] = "water"
-            reward -= WATER_PENALTY
+            reason = "water"
         elif limit != sim.LIMIT_NONE:
-            info["termination_reason"] = sim.LIMIT_REASONS[limit]
-            reward -= CRASH_PENALTY
-        else:
-            terminated = False
+            reason = sim.LIMIT_REASONS[limit]
+        terminal = terminal_reward(reason, landing, weights)
+        reward += terminal
+        info["reward_terms"] = reward_terms(shaping, weights, terminal)
+        terminated = reason is not None
+        if terminated:
+            info["termination_reason"] = reason
         self._done = terminated
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), float(reward), terminated, False, info
+        return self._observation(), float(reward), terminated, False, info
 
     def render(self):
         if self.render_mode is None:

@@ -56,7 +56,7 @@ class SideViewRenderer:
 
         # Sea surface along the line y = vessel_y.
         xs = centre_x + (np.arange(0, WIDTH + 4, 4) - WIDTH / 2) / PIXELS_PER_METRE
-        surface = [screen(x, scenario.wave.height(x, vessel_y, t)) for x in xs]
+        surface = [screen(x, scenario.sea.elevation(x, vessel_y, t)) for x in xs]
         pygame.draw.polygon(surf, WATER, surface + [(WIDTH, HEIGHT), (0, HEIGHT)])
 
         # Reference altitude and crest height.
@@ -70,12 +70,12 @@ class SideViewRenderer:
 
         # Vessel: hull under the deck, pad on top.
         deck_z = deck.height(t)
-        left, top = screen(vessel_x - scenario.deck_radius, deck_z)
-        right, _ = screen(vessel_x + scenario.deck_radius, deck_z)
+        left, top = screen(vessel_x - scenario.vessel.deck_radius, deck_z)
+        right, _ = screen(vessel_x + scenario.vessel.deck_radius, deck_z)
         hull = [(left, top), (right, top), (right - 12, top + 30), (left + 12, top + 30)]
         pygame.draw.polygon(surf, HULL, hull)
-        pad_l, _ = screen(vessel_x - scenario.pad_radius, deck_z)
-        pad_r, _ = screen(vessel_x + scenario.pad_radius, deck_z)
+        pad_l, _ = screen(vessel_x - scenario.vessel.pad_radius, deck_z)
+        pad_r, _ = screen(vessel_x + scenario.vessel.pad_radius, deck_z)
         pygame.draw.line(surf, PAD, (pad_l, top), (pad_r, top), 5)
 
         # Quadrotor: arm along body x, thrust axis along body z, gear below.

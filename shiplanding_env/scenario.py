@@ -1,64 +1,76 @@
-"""Scenario: everything that defines one episode, and the distribution ``reset`` samples."""
+"""Scenario: everything that defines one episode, built from typed parts (sea, vessel and deck, start)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from shiplanding_env.sea import DeckMotion, MonochromaticWave, Vessel, _check_finite
+from shiplanding_env.dynamics import STATE_SIZE
+from shiplanding_env.sea import (
+    DeckMotion,
+    MonochromaticWave,
+    PointFloatDeck,
+    Sea,
+    Vessel,
+    WaveComponents,
+    _check_finite,
+    pack_world,
+)
 
 MAX_INITIAL_TILT = 1.0
 """Largest |roll| or |pitch| a scenario may start with, in rad."""
 
 
 @dataclass(frozen=True)
-class Scenario:
-    """Sea state, vessel and quadrotor initial state of one episode (SI units, z up).
+class StartState:
+    """The quadrotor's state at t = 0 (inertial position and velocity, roll-pitch-yaw, body rates)."""
 
-    The defaults are the paper's section 4: ``k = [1, 1]`` rad/m, MWH ``A = 0.5`` m,
-    vessel at 0.5 m/s along x, ``A_ref = 1.5`` m, with the quadrotor starting away from
-    the vessel and above ``A_ref``. Construction validates every field and raises
+    position: tuple[float, float, float] = (-3.0, 2.0, 3.0)
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    attitude: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    body_rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("position", "velocity", "attitude", "body_rates"):
+            value = _check_finite("StartState", name, getattr(self, name))
+            if len(value) != 3:
+                raise ValueError(f"StartState.{name} must have 3 entries, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        roll, pitch, _ = self.attitude
+        if max(abs(roll), abs(pitch)) > MAX_INITIAL_TILT:
+            raise ValueError(f"StartState.attitude roll and pitch must be within +-{MAX_INITIAL_TILT} rad, "
+                             f"got {self.attitude!r}")
+
+    def vector(self) -> np.ndarray:
+        """The 12-dimensional state."""
+        return np.array(self.position + self.velocity + self.attitude + self.body_rates, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Sea, vessel and deck, and the quadrotor's start, of one episode (SI units, z up).
+
+    The defaults are the paper's section 4: one wave with ``k = [1, 1]`` rad/m and MWH
+    ``A = 0.5`` m, the vessel at 0.5 m/s along x on a point-float deck, ``A_ref = 1.5`` m, the
+    quadrotor starting away from the vessel above ``A_ref``. :meth:`monochromatic` builds the
+    paper's kind of scenario from flat arguments. Construction validates every part and raises
     ``ValueError`` naming the field, its value and the allowed range.
     """
 
-    wave_vector: tuple[float, float] = (1.0, 1.0)
-    amplitude: float = 0.5
-    phase: float = 0.0
-    vessel_position: tuple[float, float] = (0.0, 0.0)
-    vessel_velocity: tuple[float, float] = (0.5, 0.0)
-    deck_offset: float = 0.0
-    deck_radius: float = 1.5
-    pad_radius: float = 0.5
-    quad_position: tuple[float, float, float] = (-3.0, 2.0, 3.0)
-    quad_velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    quad_attitude: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    quad_body_rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    sea: Sea = field(default_factory=WaveComponents.monochromatic)
+    vessel: Vessel = field(default_factory=Vessel)
+    start: StartState = field(default_factory=StartState)
     reference_altitude: float = 1.5
-    wave: MonochromaticWave = field(init=False, repr=False, compare=False)
-    vessel: Vessel = field(init=False, repr=False, compare=False)
+    deck_model: PointFloatDeck = field(default_factory=PointFloatDeck)
     deck: DeckMotion = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        wave = MonochromaticWave(self.wave_vector, self.amplitude, self.phase)
-        vessel = Vessel(self.vessel_position, self.vessel_velocity, self.deck_offset,
-                        self.deck_radius, self.pad_radius)
-        deck = DeckMotion(wave, vessel)
-        # Store the validated, normalised values (tuples of floats) back on the scenario.
-        normalised = {
-            "wave_vector": wave.wave_vector, "amplitude": wave.amplitude, "phase": wave.phase,
-            "vessel_position": vessel.position, "vessel_velocity": vessel.velocity,
-            "deck_offset": vessel.deck_offset, "deck_radius": vessel.deck_radius,
-            "pad_radius": vessel.pad_radius,
-        }
-        for name, value in normalised.items():
-            object.__setattr__(self, name, value)
-        for name in ("quad_position", "quad_velocity", "quad_attitude", "quad_body_rates"):
-            value = _check_finite("Scenario", name, getattr(self, name))
-            if len(value) != 3:
-                raise ValueError(f"Scenario.{name} must have 3 entries, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, value)
+        for name, kind in (("sea", Sea), ("vessel", Vessel), ("start", StartState), ("deck_model", PointFloatDeck)):
+            if not isinstance(getattr(self, name), kind):
+                raise ValueError(f"Scenario.{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
+        deck = DeckMotion(self.sea, self.vessel, self.deck_model)
         (a_ref,) = _check_finite("Scenario", "reference_altitude", (self.reference_altitude,))
         object.__setattr__(self, "reference_altitude", a_ref)
         if not deck.crest_height < a_ref <= 15.0:
@@ -66,83 +78,88 @@ class Scenario:
                 f"Scenario.reference_altitude must be in ({deck.crest_height:.4g}, 15] m "
                 f"(above the deck crest), got {self.reference_altitude!r}"
             )
-        roll, pitch, _ = self.quad_attitude
-        if max(abs(roll), abs(pitch)) > MAX_INITIAL_TILT:
+        if not self.start.position[2] > deck.crest_height:
             raise ValueError(
-                f"Scenario.quad_attitude roll and pitch must be within +-{MAX_INITIAL_TILT} rad, "
-                f"got {self.quad_attitude!r}"
+                f"Scenario start position z must be > {deck.crest_height:.4g} m (above the deck crest), "
+                f"got {self.start.position!r}"
             )
-        if not self.quad_position[2] > deck.crest_height:
-            raise ValueError(
-                f"Scenario.quad_position z must be > {deck.crest_height:.4g} m (above the highest "
-                f"deck and wave crest), got {self.quad_position!r}"
-            )
-        peak_deck_speed = wave.amplitude * abs(deck.rate)
+        peak_deck_speed = sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity))
+                              for w in self.sea.components())
         if peak_deck_speed > 20.0:
             raise ValueError(f"deck heave rate amplitude {peak_deck_speed:.4g} m/s exceeds 20 m/s")
-        object.__setattr__(self, "wave", wave)
-        object.__setattr__(self, "vessel", vessel)
         object.__setattr__(self, "deck", deck)
+
+    @classmethod
+    def monochromatic(cls, wave_vector=(1.0, 1.0), amplitude: float = 0.5, phase: float = 0.0,
+                      vessel_position=(0.0, 0.0), vessel_velocity=(0.5, 0.0), deck_offset: float = 0.0,
+                      deck_radius: float = 1.5, pad_radius: float = 0.5, quad_position=(-3.0, 2.0, 3.0),
+                      quad_velocity=(0.0, 0.0, 0.0), quad_attitude=(0.0, 0.0, 0.0),
+                      quad_body_rates=(0.0, 0.0, 0.0), reference_altitude: float = 1.5) -> Scenario:
+        """The paper's kind of scenario (one wave, point-float deck) from flat arguments."""
+        return cls(sea=WaveComponents.monochromatic(wave_vector, amplitude, phase),
+                   vessel=Vessel(vessel_position, vessel_velocity, deck_offset, deck_radius, pad_radius),
+                   start=StartState(quad_position, quad_velocity, quad_attitude, quad_body_rates),
+                   reference_altitude=reference_altitude)
 
     @classmethod
     def paper(cls) -> Scenario:
         """The paper's section-4 setting (the defaults)."""
         return cls()
 
+    @property
+    def wave(self) -> MonochromaticWave:
+        """The dominant wave component (the paper's wave for a monochromatic sea)."""
+        return self.sea.dominant()
+
     def initial_state(self) -> np.ndarray:
         """The 12-dimensional quadrotor state at t = 0."""
-        return np.array(self.quad_position + self.quad_velocity + self.quad_attitude
-                        + self.quad_body_rates, dtype=np.float64)
+        state = self.start.vector()
+        assert state.shape == (STATE_SIZE,)
+        return state
+
+    def world_array(self, gear_height: float, out: np.ndarray | None = None) -> np.ndarray:
+        """The packed world array the compiled simulator reads (see :mod:`shiplanding_env.world`)."""
+        return pack_world(self.sea, self.vessel, self.deck_model, gear_height, out)
+
+    def describe(self) -> dict:
+        """Flat figures of the scenario for CSV/JSON tables (SI units, angles in degrees)."""
+        d = self.wave
+        return {
+            **self.sea.describe(),
+            "vessel_speed": self.vessel.speed,
+            "vessel_heading_deg": math.degrees(self.vessel.heading) % 360.0,
+            "encounter_period": self.deck.encounter_period,
+            "peak_deck_speed": sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity))
+                                   for w in self.sea.components()),
+            "dominant_wave_speed": d.phase_speed,
+            **self.deck_model.describe(),
+        }
 
     def to_dict(self) -> dict:
-        """Plain-JSON form (lists and floats); ``Scenario(**d)`` rebuilds it."""
-        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items()
-                if k not in ("wave", "vessel", "deck")}
+        """Plain-JSON form; :meth:`from_dict` rebuilds a scenario with the same physics.
 
+        The sea is stored as its components, so any :class:`Sea` comes back as
+        :class:`WaveComponents` with exactly the same waves.
+        """
+        return {
+            "sea": [[*w.wave_vector, w.amplitude, w.phase] for w in self.sea.components()],
+            "vessel": {"position": list(self.vessel.position), "velocity": list(self.vessel.velocity),
+                       "deck_offset": self.vessel.deck_offset, "deck_radius": self.vessel.deck_radius,
+                       "pad_radius": self.vessel.pad_radius},
+            "start": {"position": list(self.start.position), "velocity": list(self.start.velocity),
+                      "attitude": list(self.start.attitude), "body_rates": list(self.start.body_rates)},
+            "reference_altitude": self.reference_altitude,
+            "deck_model": "point_float",
+        }
 
-def sample_paper_scenario(rng: np.random.Generator) -> Scenario:
-    """Draw a scenario around the paper's setting (``reset``'s default distribution).
-
-    ============================  ==============================================
-    wave vector magnitude          sqrt(2) * U(0.8, 1.2) rad/m
-    wave direction                 45 deg + U(-15, 15) deg
-    amplitude (MWH)                U(0.4, 0.6) m
-    phase                          U(0, 2 pi)
-    vessel speed / heading         U(0.3, 0.7) m/s / U(-15, 15) deg from +x
-    quadrotor horizontal offset    U(2, 4) m from the vessel at a bearing U(0, 2 pi)
-    quadrotor altitude             U(2.0, 3.0) m (above A_ref = 1.5 m)
-    roll, pitch / yaw              U(-0.05, 0.05) rad each / U(-pi/6, pi/6) rad
-    velocity and body rates        zero
-    ============================  ==============================================
-    """
-    return paper_scenario_from_uniforms(rng.random(PAPER_SAMPLE_SIZE).tolist())
-
-
-PAPER_SAMPLE_SIZE = 12
-"""Uniform draws per scenario of :func:`sample_paper_scenario` (one ``rng.random(12)`` call)."""
-
-
-def paper_scenario_from_uniforms(u) -> Scenario:
-    """The scenario :func:`sample_paper_scenario` makes from its 12 U(0, 1) draws ``u``.
-
-    The native vector env computes the same formulas in compiled code; a test holds both equal.
-    """
-    k_norm = math.sqrt(2.0) * (0.8 + 0.4 * u[0])
-    k_dir = math.radians(45.0 - 15.0 + 30.0 * u[1])
-    amplitude = 0.4 + 0.2 * u[2]
-    phase = 2.0 * math.pi * u[3]
-    speed = 0.3 + 0.4 * u[4]
-    heading = math.radians(-15.0 + 30.0 * u[5])
-    distance = 2.0 + 2.0 * u[6]
-    bearing = 2.0 * math.pi * u[7]
-    altitude = 2.0 + u[8]
-    roll, pitch = -0.05 + 0.1 * u[9], -0.05 + 0.1 * u[10]
-    yaw = (math.pi / 6) * (2.0 * u[11] - 1.0)
-    return Scenario(
-        wave_vector=(k_norm * math.cos(k_dir), k_norm * math.sin(k_dir)),
-        amplitude=amplitude,
-        phase=phase,
-        vessel_velocity=(speed * math.cos(heading), speed * math.sin(heading)),
-        quad_position=(distance * math.cos(bearing), distance * math.sin(bearing), altitude),
-        quad_attitude=(roll, pitch, yaw),
-    )
+    @classmethod
+    def from_dict(cls, data: dict) -> Scenario:
+        """Inverse of :meth:`to_dict`; raises ``ValueError`` naming what is missing or wrong."""
+        try:
+            if data.get("deck_model", "point_float") != "point_float":
+                raise ValueError(f"unknown deck_model {data['deck_model']!r}; expected 'point_float'")
+            sea = WaveComponents(tuple(MonochromaticWave((kx, ky), a, phi) for kx, ky, a, phi in data["sea"]))
+            return cls(sea=sea, vessel=Vessel(**data["vessel"]), start=StartState(**data["start"]),
+                       reference_altitude=data["reference_altitude"])
+        except (KeyError, TypeError) as err:
+            raise ValueError(f"not a Scenario.to_dict() mapping ({type(err).__name__}: {err}): {data!r}") from None

@@ -1,7 +1,10 @@
-"""Sea state and vessel: monochromatic wave (paper eqs. (6)-(10)), vessel (11), deck (13).
+"""Sea, vessel and deck: the Python view of the world (paper eqs. (6)-(13)).
 
-Everything here is an exact function of time: heave, heave rate, heave acceleration and
-the time of the next deck peak need no integration and no sampling.
+A :class:`Sea` is a sum of deep-water wave components (:class:`MonochromaticWave`); the
+paper's sea is one component. A :class:`DeckModel` says how the deck moves on that sea (the
+paper's :class:`PointFloatDeck` heaves with the sea at the vessel and never tilts). Every
+formula lives in :mod:`shiplanding_env.world`; :class:`DeckMotion` evaluates it on the packed
+world array, the same array the compiled simulator reads.
 """
 
 from __future__ import annotations
@@ -9,6 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from shiplanding_env import world as W
 from shiplanding_env.params import GRAVITY
 
 TWO_PI = 2.0 * math.pi
@@ -26,7 +32,7 @@ def _check_finite(owner: str, name: str, values) -> tuple[float, ...]:
 
 @dataclass(frozen=True)
 class MonochromaticWave:
-    """``h(r, t) = A cos(k . r - omega(k) t + phi)``, eq. (6), in deep water.
+    """One wave component ``h(r, t) = A cos(k . r - omega(k) t + phi)``, eq. (6), in deep water.
 
     Parameters
     ----------
@@ -76,11 +82,16 @@ class MonochromaticWave:
 
     @property
     def period(self) -> float:
-        """Wave period seen by a fixed observer, eq. (9): ``2 pi / (k . v_sea) = 2 pi / omega``."""
+        """Wave period seen by a fixed observer, eq. (9): ``2 pi / omega``."""
         return TWO_PI / self.angular_frequency
 
+    @property
+    def direction(self) -> float:
+        """Direction the wave travels to, rad from +x."""
+        return math.atan2(self.wave_vector[1], self.wave_vector[0])
+
     def height(self, x: float, y: float, t: float) -> float:
-        """Sea surface height at horizontal position (x, y) and time t, eq. (6)."""
+        """Sea surface height of this component at (x, y) and time t, eq. (6)."""
         kx, ky = self.wave_vector
         return self.amplitude * math.cos(kx * x + ky * y - self.angular_frequency * t + self.phase)
 
@@ -90,13 +101,61 @@ class MonochromaticWave:
         return kx * velocity[0] + ky * velocity[1] - self.angular_frequency
 
     def encounter_period(self, velocity: tuple[float, float]) -> float:
-        """Time between two crests seen from a vessel with ``velocity``, eq. (13).
-
-        ``T_max = 2 pi / |k . v_diff|`` with ``v_diff = v_sea - v_vessel``, i.e.
-        ``2 pi / |omega - k . v|``. Infinite when the vessel surfs at the wave's speed.
-        """
+        """Time between two crests seen from a vessel with ``velocity``, eq. (13): ``2 pi / |omega - k . v|``."""
         rate = abs(self.encounter_rate(velocity))
         return math.inf if rate == 0.0 else TWO_PI / rate
+
+
+class Sea:
+    """A sea: the sum of the wave components :meth:`components` returns (the seam for new seas).
+
+    Subclasses only say which components they are made of (a spectrum, a preset, a test's own
+    two-wave sea); elevation, packing and the deck motion follow from the components.
+    """
+
+    def components(self) -> tuple[MonochromaticWave, ...]:
+        raise NotImplementedError
+
+    def elevation(self, x: float, y: float, t: float) -> float:
+        """Sea surface height at (x, y) and time t."""
+        return sum(c.height(x, y, t) for c in self.components())
+
+    @property
+    def crest_height(self) -> float:
+        """Highest elevation the sea can reach, ``sum_j A_j`` (the MWH for one component)."""
+        return sum(c.amplitude for c in self.components())
+
+    def dominant(self) -> MonochromaticWave:
+        """The largest component (the first of equal ones)."""
+        return max(self.components(), key=lambda c: c.amplitude)
+
+    def describe(self) -> dict:
+        """Flat figures for tables: the dominant component, the number of components and the crest."""
+        d = self.dominant()
+        return {"components": len(self.components()), "amplitude": d.amplitude, "wavenumber": d.wavenumber,
+                "wave_direction_deg": math.degrees(d.direction) % 360.0, "phase": d.phase,
+                "crest_height": self.crest_height}
+
+
+@dataclass(frozen=True)
+class WaveComponents(Sea):
+    """A sea given by its components explicitly; ``WaveComponents.monochromatic()`` is the paper's sea."""
+
+    waves: tuple[MonochromaticWave, ...] = (MonochromaticWave(),)
+
+    def __post_init__(self) -> None:
+        waves = tuple(self.waves) if isinstance(self.waves, (list, tuple)) else None
+        if not waves or not all(isinstance(w, MonochromaticWave) for w in waves):
+            raise ValueError(f"WaveComponents.waves must be a non-empty sequence of MonochromaticWave, "
+                             f"got {self.waves!r}")
+        object.__setattr__(self, "waves", waves)
+
+    @classmethod
+    def monochromatic(cls, wave_vector=(1.0, 1.0), amplitude: float = 0.5, phase: float = 0.0) -> WaveComponents:
+        return cls((MonochromaticWave(wave_vector, amplitude, phase),))
+
+    def components(self) -> tuple[MonochromaticWave, ...]:
+        return self.waves
 
 
 @dataclass(frozen=True)
@@ -140,76 +199,148 @@ class Vessel:
                 f"pad_radius={self.pad_radius!r}, deck_radius={self.deck_radius!r}"
             )
 
+    @property
+    def speed(self) -> float:
+        return math.hypot(*self.velocity)
+
+    @property
+    def heading(self) -> float:
+        """Course over ground, rad from +x."""
+        return math.atan2(self.velocity[1], self.velocity[0])
+
     def horizontal_position(self, t: float) -> tuple[float, float]:
         """Vessel (x, y) at time t."""
         return (self.position[0] + self.velocity[0] * t, self.position[1] + self.velocity[1] * t)
 
 
 @dataclass(frozen=True)
-class DeckMotion:
-    """Vertical motion of the deck of ``vessel`` riding ``wave``: all exact in time.
+class PointFloatDeck:
+    """The paper's deck: heave = sea elevation at the vessel plus the deck offset; no roll, no pitch.
 
-    The deck height is ``deck_offset + A cos(theta(t))`` with the encounter phase
-    ``theta(t) = k . p_vessel(0) + phi + (k . v - omega) t``. Peaks are where
-    ``theta = 2 pi n``; they are ``T_max`` (eq. (13)) apart.
+    A deck model is identified in the world array by ``kind`` (``W_DECK_KIND``); its motion is
+    :func:`shiplanding_env.world.deck_motion`.
     """
 
-    wave: MonochromaticWave
-    vessel: Vessel
+    kind: int = W.DECK_POINT_FLOAT
 
-    def __post_init__(self) -> None:
+    def describe(self) -> dict:
+        return {"deck_model": "point_float"}
+
+
+def pack_world(sea: Sea, vessel: Vessel, deck: PointFloatDeck, gear_height: float,
+               out: np.ndarray | None = None) -> np.ndarray:
+    """The world array (layout in :mod:`shiplanding_env.world`) of ``sea``, ``vessel`` and ``deck``."""
+    waves = sea.components()
+    size = W.world_size(len(waves))
+    world = np.zeros(size) if out is None else out
+    if world.shape[0] < size:
+        raise ValueError(f"world array of {world.shape[0]} floats cannot hold {len(waves)} components ({size})")
+    world[:] = 0.0
+    world[W.W_SEA_KIND] = W.SEA_SUM_OF_COMPONENTS
+    world[W.W_COMPONENTS] = len(waves)
+    world[W.W_DECK_KIND] = deck.kind
+    world[W.W_VESSEL_X0], world[W.W_VESSEL_Y0] = vessel.position
+    world[W.W_VESSEL_VX], world[W.W_VESSEL_VY] = vessel.velocity
+    world[W.W_DECK_OFFSET] = vessel.deck_offset
+    world[W.W_DECK_RADIUS] = vessel.deck_radius
+    world[W.W_PAD_RADIUS] = vessel.pad_radius
+    world[W.W_GEAR_HEIGHT] = gear_height
+    for j, wave in enumerate(waves):
+        W.set_component(world, j, wave.wave_vector[0], wave.wave_vector[1], wave.amplitude, wave.phase)
+    W.finish_header(world)
+    return world
+
+
+class DeckMotion:
+    """Motion of the pad centre of ``vessel`` riding ``sea``: all exact functions of time.
+
+    ``sea`` may be a :class:`Sea` or a single :class:`MonochromaticWave`. One component: the
+    deck height is ``deck_offset + A cos(theta(t))``, with peaks ``T_max`` (eq. (13)) apart.
+    """
+
+    def __init__(self, sea: Sea | MonochromaticWave, vessel: Vessel, deck: PointFloatDeck | None = None) -> None:
+        if isinstance(sea, MonochromaticWave):
+            sea = WaveComponents((sea,))
+        if not isinstance(sea, Sea):
+            raise ValueError(f"DeckMotion needs a Sea or MonochromaticWave, got {type(sea).__name__}")
+        self.sea, self.vessel, self.deck = sea, vessel, deck or PointFloatDeck()
+        self.world = pack_world(sea, vessel, self.deck, 0.0)
+        self._motion = np.zeros(W.DECK_MOTION_SIZE)
         period = self.encounter_period
         if not period <= 60.0:
             raise ValueError(
-                f"encounter period {period:.4g} s is too long (vessel velocity {self.vessel.velocity!r} "
-                f"nearly matches the wave's phase speed {self.wave.phase_speed:.4g} m/s); expected <= 60 s"
+                f"encounter period {period:.4g} s is too long (vessel velocity {vessel.velocity!r} nearly "
+                f"matches the phase speed {sea.dominant().phase_speed:.4g} m/s of the dominant wave); "
+                "expected <= 60 s"
             )
 
     @property
+    def wave(self) -> MonochromaticWave:
+        """The dominant wave component (the only one in the paper's sea)."""
+        return self.sea.dominant()
+
+    @property
     def rate(self) -> float:
-        """Signed encounter rate ``d theta / dt = k . v - omega`` in rad/s."""
+        """Signed encounter rate ``k . v - omega`` of the dominant component, rad/s."""
         return self.wave.encounter_rate(self.vessel.velocity)
 
     @property
     def encounter_period(self) -> float:
-        """``T_max`` of eq. (13), in s."""
-        return self.wave.encounter_period(self.vessel.velocity)
+        """``T_max`` of eq. (13) for the dominant component, in s."""
+        return float(self.world[W.W_PERIOD])
 
     @property
     def crest_height(self) -> float:
-        """Maximum deck height ``deck_offset + A`` (the MWH plus the deck offset)."""
-        return self.vessel.deck_offset + self.wave.amplitude
-
-    def encounter_phase(self, t: float) -> float:
-        kx, ky = self.wave.wave_vector
-        px, py = self.vessel.position
-        return kx * px + ky * py + self.wave.phase + self.rate * t
+        """Highest deck height, ``deck_offset + sum_j A_j`` (the MWH plus the deck offset)."""
+        return self.vessel.deck_offset + float(self.world[W.W_CREST])
 
     def height(self, t: float) -> float:
-        """Deck height at time t."""
-        return self.vessel.deck_offset + self.wave.amplitude * math.cos(self.encounter_phase(t))
+        """Deck (pad centre) height at time t."""
+        return float(W.deck_height(self.world, t))
+
+    def motion(self, t: float) -> np.ndarray:
+        """heave, heave rate, heave acceleration, roll, pitch, roll rate, pitch rate at t."""
+        W.deck_motion(self.world, t, self._motion)
+        return self._motion.copy()
 
     def heave(self, t: float) -> float:
-        """Deck height relative to its mean, ``A cos(theta)``."""
-        return self.wave.amplitude * math.cos(self.encounter_phase(t))
+        """Deck height relative to its mean."""
+        return float(self.motion(t)[0])
 
     def heave_rate(self, t: float) -> float:
-        return -self.wave.amplitude * self.rate * math.sin(self.encounter_phase(t))
+        return float(self.motion(t)[1])
 
     def heave_acceleration(self, t: float) -> float:
-        return -self.wave.amplitude * self.rate**2 * math.cos(self.encounter_phase(t))
+        return float(self.motion(t)[2])
 
     def time_to_next_peak(self, t: float) -> float:
-        """Time from t to the next deck maximum, in [0, T_max)."""
-        theta = self.encounter_phase(t)
-        sign = 1.0 if self.rate > 0 else -1.0
-        return math.fmod(math.fmod(-sign * theta, TWO_PI) + TWO_PI, TWO_PI) / abs(self.rate)
+        """Time from t to the next deck maximum (in [0, T_max) for one component)."""
+        return float(W.time_to_next_peak(self.world, t))
 
     def next_peak_time(self, t: float) -> float:
         return t + self.time_to_next_peak(t)
 
+    def previous_peak_time(self, t: float) -> float:
+        """The last deck maximum at or before t (one component: exact; more: searched back)."""
+        following = self.next_peak_time(t)
+        if int(self.world[W.W_COMPONENTS]) == 1:
+            return following - self.encounter_period
+        step = self.encounter_period / 4.0
+        start = t - step
+        while start > t - W.PEAK_SEARCH_HORIZON:
+            peak = self.next_peak_time(start)
+            if peak <= t and peak < following:
+                later = peak
+                while True:  # the last maximum before t
+                    nxt = self.next_peak_time(later + 1e-6)
+                    if nxt > t or nxt >= following:
+                        return later
+                    later = nxt
+            start -= step
+        return -math.inf
+
     def nearest_peak_time(self, t: float) -> float:
         """The deck-maximum time closest to t (the previous or the next one)."""
         following = self.next_peak_time(t)
-        previous = following - self.encounter_period
+        previous = self.previous_peak_time(t)
         return previous if t - previous < following - t else following

@@ -6,13 +6,20 @@ returns :class:`ShipLandingVectorEnv`. It has the semantics of N single envs in 
 with ``seed + i``; the ``TimeLimit`` of the registration), and the same observations,
 rewards, terminations and truncations to round-off (a test holds them equal).
 
-Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
-(``termination_reason`` and ``landing``, with Gymnasium's ``_key`` masks; under
-``final_info`` in the ``SAME_STEP`` mode, next to ``final_obs``), not the per-step
-``time``/``applied_action`` of every env; no rendering; resets always sample the paper
-distribution (no ``scenario_sampler`` or ``options["scenario"]``). The states are
-``env.states`` (N, 12), the times ``env.times`` and episode ``i``'s scenario
-``env.scenario(i)``. From 64 envs on the step runs on all numba threads.
+Any scenario sampler works (``scenario_sampler=``, as for the single env): each sub-env's
+next scenario is prepared ahead from its own generator, in the order the single env would
+draw it, and the compiled step swaps it in when the episode restarts. A
+:class:`~shiplanding_env.samplers.UniformScenarioSampler` is prepared from blocks of
+uniforms (the paper sampler in compiled code); any other sampler in Python, one call per
+episode. Disturbances are called per env (Python), with the same per-env generators.
+
+Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry ``reward_terms``
+(every env, every step) and what ended (``termination_reason`` and ``landing``, with
+Gymnasium's ``_key`` masks; under ``final_info`` in the ``SAME_STEP`` mode, next to
+``final_obs``), not the per-step ``time``/``applied_action`` of every env; no rendering;
+no ``options["scenario"]``. The states are ``env.states`` (N, 12), the times
+``env.times`` and episode ``i``'s scenario ``env.scenario(i)``. From 64 envs on the step
+runs on all numba threads.
 """
 
 from __future__ import annotations
@@ -23,18 +30,14 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from shiplanding_env import simulator as sim
-from shiplanding_env.env import (
-    _OBS_HIGH,
-    _OBS_LOW,
-    ATTITUDE_GAINS,
-    CRASH_PENALTY,
-    TIME_PENALTY,
-    WATER_PENALTY,
-    ShipLandingEnv,
-    landing_reward,
-)
-from shiplanding_env.landing import landing_report
-from shiplanding_env.scenario import PAPER_SAMPLE_SIZE, Scenario, paper_scenario_from_uniforms
+from shiplanding_env.disturbances import disturbance_rng
+from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
+from shiplanding_env.env import _OBS_HIGH, _OBS_LOW, ShipLandingEnv
+from shiplanding_env.landing import LANDING_FIELDS, landing_report
+from shiplanding_env.reward import landing_reward
+from shiplanding_env.samplers import UniformScenarioSampler
+from shiplanding_env.scenario import Scenario
+from shiplanding_env.world import world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
@@ -43,24 +46,22 @@ _DRAWS_PER_REFILL = 64  # scenarios' worth of uniforms drawn from a sub-env's ge
 _TOUCHDOWN, _WATER = len(sim.LIMIT_REASONS) + 1, len(sim.LIMIT_REASONS) + 2
 _REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)] + ["touchdown", "water"],
                     dtype=object)
-_END_PENALTIES = np.array([0.0] + [CRASH_PENALTY] * len(sim.LIMIT_REASONS) + [0.0, WATER_PENALTY])
 
 
 class ShipLandingVectorEnv(VectorEnv):
     """N ShipLanding-v0 episodes stepped together by compiled code (parallel over envs).
 
     Parameters are those of :class:`~shiplanding_env.env.ShipLandingEnv` (except
-    ``render_mode`` and ``scenario_sampler``), plus ``num_envs``, ``max_episode_steps``
-    (300, the registered time limit) and ``autoreset_mode`` (``NEXT_STEP`` as in
-    Gymnasium's default, or ``SAME_STEP``, which puts ``final_obs``/``final_info`` in infos).
+    ``render_mode``), plus ``num_envs``, ``max_episode_steps`` (300, the registered time limit)
+    and ``autoreset_mode`` (``NEXT_STEP`` as in Gymnasium's default, or ``SAME_STEP``, which
+    puts ``final_obs``/``final_info`` in infos).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, max_episode_steps: int = 300, control_period: float = 0.1,
-                 substeps: int = 5, quadrotor=None, thresholds=None, normalize_actions: bool = False,
-                 action_mode: str = "torques", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-                 render_mode: str | None = None) -> None:
+    def __init__(self, num_envs: int, max_episode_steps: int = 300,
+                 autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP, render_mode: str | None = None,
+                 **env_kwargs) -> None:
         if not (isinstance(num_envs, (int, np.integer)) and num_envs >= 1):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if not (isinstance(max_episode_steps, (int, np.integer)) and max_episode_steps >= 1):
@@ -73,29 +74,34 @@ class ShipLandingVectorEnv(VectorEnv):
             raise ValueError(f"autoreset_mode must be NextStep or SameStep, got {autoreset_mode!r}") from None
         if autoreset_mode == AutoresetMode.DISABLED:
             raise ValueError("autoreset_mode Disabled is not supported; use NextStep or SameStep")
-        # One single env holds the validated configuration, spaces and constants.
-        self._single = ShipLandingEnv(control_period=control_period, substeps=substeps, quadrotor=quadrotor,
-                                      thresholds=thresholds, normalize_actions=normalize_actions,
-                                      action_mode=action_mode)
+        # One single env validates the configuration and holds the spaces, the model and the sampler.
+        self.config = ShipLandingEnv(**env_kwargs)
         self.num_envs = int(num_envs)
         self.max_episode_steps = int(max_episode_steps)
         self.autoreset_mode = autoreset_mode
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
-        self.single_observation_space = self._single.observation_space
-        self.single_action_space = self._single.action_space
+        self.single_observation_space = self.config.observation_space
+        self.single_action_space = self.config.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None
+        self.sampler = self.config.scenario_sampler
+        self.disturbance = self.config.disturbance
 
         n = self.num_envs
-        self.states = np.zeros((n, 12))
+        size = world_size(self.sampler.max_components)
+        self.states = np.zeros((n, STATE_SIZE))
         self.times = np.zeros(n)
-        self._seas = np.zeros((n, sim.SEA_SIZE))
-        self._template = sim.sea_array(Scenario(), self._single.quadrotor)
-        self._obs = np.zeros((n, sim.OBS_SIZE), dtype=np.float32)
+        self._worlds = np.zeros((n, size))
+        self._next_worlds = np.zeros((n, size))  # each env's next episode, prepared ahead
+        self._next_states = np.zeros((n, STATE_SIZE))
+        self._scenarios: list = [None] * n  # running episodes' scenarios (uniform samplers: their draws)
+        self._next_scenarios: list = [None] * n
+        self._obs = np.zeros((n, self.config.observation_spec.size), dtype=np.float32)
         self._potentials = np.zeros(n)
         self._rewards = np.zeros(n)
         self._applied = np.zeros((n, 4))
+        self._wrenches = np.zeros((n, WRENCH_SIZE))
         self._work = np.zeros((n, sim.WORK_SIZE))
         self._contacts = np.zeros(n, dtype=np.int64)
         self._limit_codes = np.zeros(n, dtype=np.int64)
@@ -103,35 +109,66 @@ class ShipLandingVectorEnv(VectorEnv):
         self._terminated = np.zeros(n, dtype=bool)
         self._truncated = np.zeros(n, dtype=bool)
         self._autoreset = np.zeros(n, dtype=bool)
-        self._uniforms = np.zeros((n, PAPER_SAMPLE_SIZE))  # draws behind each env's current scenario
-        self._draws = np.zeros((n, _DRAWS_PER_REFILL, PAPER_SAMPLE_SIZE))  # the next scenarios' draws
-        self._cursor = np.full(n, _DRAWS_PER_REFILL, dtype=np.int64)  # next unused row of _draws
+        self._uniform = isinstance(self.sampler, UniformScenarioSampler)
+        if self._uniform:
+            draws = self.sampler.draws
+            self._draws = np.zeros((n, _DRAWS_PER_REFILL, draws))  # the next scenarios' uniforms
+            self._cursor = np.full(n, _DRAWS_PER_REFILL, dtype=np.int64)  # next unused row of _draws
+            self._uniforms = np.zeros((n, draws))  # draws behind each running episode
+            self._next_uniforms = np.zeros((n, draws))
         parallel = n >= PARALLEL_THRESHOLD
         self._step_kernel = sim.batch_step if parallel else sim.batch_step_serial
         self._reset_kernel = sim.batch_reset if parallel else sim.batch_reset_serial
         self._rngs: list[np.random.Generator] | None = None
+        self._noise_rngs: list[np.random.Generator] | None = None
 
     # --- episodes ------------------------------------------------------------------------------
     def scenario(self, index: int) -> Scenario:
-        """The Scenario sub-env ``index`` is running (built on demand)."""
-        return paper_scenario_from_uniforms(self._uniforms[index].tolist())
+        """The Scenario sub-env ``index`` is running (built on demand for a uniform sampler)."""
+        if self._uniform:
+            return self.sampler.from_uniforms(self._uniforms[index].tolist())
+        return self._scenarios[index]
 
-    def _refill_draws(self, indices: np.ndarray) -> None:
-        """Draw the next scenarios' uniforms for the envs of ``indices`` that have used theirs up.
+    def _prepare_next(self, indices: np.ndarray) -> None:
+        """Draw and pack the next scenario of each env of ``indices`` from that env's generator."""
+        gear = self.config.quadrotor.gear_height
+        if self._uniform:
+            for i in indices[self._cursor[indices] >= _DRAWS_PER_REFILL]:
+                self._rngs[i].random(out=self._draws[i])  # the stream of rng.random(draws) per scenario
+                self._cursor[i] = 0
+            rows = self._draws[indices, self._cursor[indices]]
+            self._cursor[indices] += 1
+            self._next_uniforms[indices] = rows
+            worlds, states = self._next_worlds[indices], self._next_states[indices]
+            self.sampler.fill(rows, worlds, states, gear)
+            self._next_worlds[indices], self._next_states[indices] = worlds, states
+            return
+        for i in indices:
+            scenario = self.sampler.sample(self._rngs[i])
+            if len(scenario.sea.components()) > self.sampler.max_components:
+                raise ValueError(f"sampler {self.sampler!r} drew a sea of {len(scenario.sea.components())} "
+                                 f"components, more than its max_components={self.sampler.max_components}")
+            scenario.world_array(gear, self._next_worlds[i])
+            self._next_states[i] = scenario.initial_state()
+            self._next_scenarios[i] = scenario
 
-        Blocks of ``rng.random`` from each sub-env's generator: the same stream as the single
-        env's ``rng.random(12)`` per reset.
-        """
-        for i in indices[self._cursor[indices] >= _DRAWS_PER_REFILL]:
-            self._rngs[i].random(out=self._draws[i])
-            self._cursor[i] = 0
+    def _started(self, indices: np.ndarray) -> None:
+        """Bookkeeping after the envs of ``indices`` started their prepared episodes: prepare the next ones."""
+        if self._uniform:
+            self._uniforms[indices] = self._next_uniforms[indices]
+        else:
+            for i in indices:
+                self._scenarios[i] = self._next_scenarios[i]
+        if self.disturbance is not None:
+            for i in indices:
+                self.disturbance.reset(int(i), self._noise_rngs[i], self.scenario(int(i)))
+        self._prepare_next(indices)
 
     def _reset_envs(self, indices: np.ndarray) -> None:
-        self._refill_draws(indices)
-        single = self._single
-        self._reset_kernel(indices, self._draws, self._cursor, self._uniforms, self._template, self.states,
-                           self.times, self._seas, _OBS_LOW, _OBS_HIGH, single._limits, self._obs,
-                           self._potentials, self._steps)
+        self._reset_kernel(indices, self._next_worlds, self._next_states, self._worlds, self.states, self.times,
+                           self.config.model, _OBS_LOW, _OBS_HIGH, self._obs, self._potentials, self._steps,
+                           self._work)
+        self._started(indices)
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         if options:
@@ -145,12 +182,25 @@ class ShipLandingVectorEnv(VectorEnv):
             seeds = list(seed)
             if len(seeds) != n:
                 raise ValueError(f"seed list must have num_envs={n} entries, got {len(seeds)}")
+        everyone = np.arange(n)
         if self._rngs is None or seed is not None:
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
-            self._cursor[:] = _DRAWS_PER_REFILL
-        self._reset_envs(np.arange(n))
+            self._noise_rngs = [disturbance_rng(rng) for rng in self._rngs]
+            if self._uniform:
+                self._cursor[:] = _DRAWS_PER_REFILL
+            self._prepare_next(everyone)
+        self._reset_envs(everyone)
         self._autoreset[:] = False
-        return self._obs.copy(), {}
+        return self._observations(), {}
+
+    def _observations(self, indices: np.ndarray | None = None) -> np.ndarray:
+        """The observations handed out (of ``indices``, default all), through the disturbance if any."""
+        indices = np.arange(self.num_envs) if indices is None else indices
+        obs = self._obs[indices]
+        if self.disturbance is not None:
+            for row, i in enumerate(indices):
+                obs[row] = self.disturbance.observation(int(i), obs[row])
+        return obs
 
     def step(self, actions):
         if self._rngs is None:
@@ -161,66 +211,84 @@ class ShipLandingVectorEnv(VectorEnv):
         if not np.isfinite(actions).all():
             bad = np.flatnonzero(~np.isfinite(actions).all(axis=1))
             raise ValueError(f"actions must be finite; rows {bad.tolist()} are not")
-        single = self._single
-        if single.normalize_actions:
-            actions = single._action_offset + single._action_scale * actions
+        config = self.config
+        actions = config.physical_action(actions)
         restart = self._autoreset  # next-step autoreset: these envs restart instead of stepping
-        exhausted = np.flatnonzero(restart & (self._cursor >= _DRAWS_PER_REFILL))
-        if len(exhausted):
-            self._refill_draws(exhausted)
-        self._step_kernel(restart, self._draws, self._cursor, self._uniforms, self._template, self.states,
-                          self.times, actions, self._applied, single._constants, single._mix, single._mix_inv,
-                          single._w_lo, single._w_hi, self._seas, single.substeps, single._h, single._mode,
-                          ATTITUDE_GAINS, _OBS_LOW, _OBS_HIGH, single._limits, self._obs, self._potentials,
-                          self._rewards, self._contacts, self._limit_codes, self._steps, self.max_episode_steps,
-                          self._terminated, self._truncated, TIME_PENALTY, self._work)
+        if self.disturbance is not None:
+            actions = np.array(actions)
+            self._wrenches[:] = 0.0
+            for i in np.flatnonzero(~restart):
+                actions[i] = self.disturbance.action(int(i), actions[i])
+                self.disturbance.wrench(int(i), self.times[i], self.states[i], self._wrenches[i])
+        self._step_kernel(restart, self._next_worlds, self._next_states, self._worlds, self.states, self.times,
+                          actions, self._wrenches, self._applied, config.constants, config.model, _OBS_LOW,
+                          _OBS_HIGH, self._obs, self._potentials, self._rewards, self._contacts, self._limit_codes,
+                          self._steps, self.max_episode_steps, self._terminated, self._truncated,
+                          config.reward_weights.time_penalty, self._work)
+        restarted = np.flatnonzero(restart)
+        if len(restarted):
+            self._started(restarted)
         terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
+        shaping = rewards + config.reward_weights.time_penalty
+        terminal = np.zeros(self.num_envs)
         infos: dict = {}
         if terminated.any():
-            infos = self._ending_infos(terminated, rewards)
+            infos = self._ending_infos(terminated, rewards, terminal)
+        infos = self._with_reward_terms(infos, shaping, terminal, restart)
         done = terminated | truncated
+        obs = self._observations()
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             finished = np.flatnonzero(done)
             if len(finished):  # as SyncVectorEnv: the ending step's infos go under final_info
-                infos = {"final_obs": np.where(done[:, None], self._obs, 0.0).astype(np.float32),
+                infos = {"final_obs": np.where(done[:, None], obs, 0.0).astype(np.float32),
                          "_final_obs": done.copy(), "final_info": infos, "_final_info": done.copy()}
                 self._reset_envs(finished)
+                obs[finished] = self._observations(finished)
             self._autoreset[:] = False
         else:
             self._autoreset = done
-        return self._obs.copy(), rewards, terminated, truncated, infos
+        return obs, rewards, terminated, truncated, infos
 
-    def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray) -> dict:
-        """``termination_reason`` and touchdown ``landing`` figures for the envs that ended."""
+    def _with_reward_terms(self, infos: dict, shaping, terminal, restart) -> dict:
+        """``reward_terms`` as SyncVectorEnv batches the single env's: present for every env that stepped."""
+        stepped = ~restart
+        weights = self.config.reward_weights
+        terms = {"shaping": np.where(stepped, shaping, 0.0), "_shaping": stepped.copy(),
+                 "time": np.where(stepped, -weights.time_penalty, 0.0), "_time": stepped.copy(),
+                 "terminal": np.where(stepped, terminal, 0.0), "_terminal": stepped.copy()}
+        if stepped.any():
+            infos = {**infos, "reward_terms": terms, "_reward_terms": stepped.copy()}
+        return infos
+
+    def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray, terminal: np.ndarray) -> dict:
+        """``termination_reason`` and touchdown ``landing`` figures for the envs that ended; adds the
+        terminal reward terms to ``rewards`` and ``terminal``."""
         n = self.num_envs
+        weights = self.config.reward_weights
         ended = np.flatnonzero(terminated)
         contacts = self._contacts[ended]
         codes = np.where(contacts == sim.CONTACT_DECK, _TOUCHDOWN,
                          np.where(contacts == sim.CONTACT_WATER, _WATER, self._limit_codes[ended]))
         reasons = np.full(n, None, dtype=object)
         reasons[ended] = _REASONS[codes]
-        rewards[ended] -= _END_PENALTIES[codes]  # a touchdown's reward is its landing report's
-        touchdowns = ended[codes == _TOUCHDOWN]
-        landing_rows: dict[int, dict] = {}
-        for i in touchdowns:
-            landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)),
-                                     self._single.quadrotor, self._single.thresholds)
-            landing_rows[int(i)] = landing
-            rewards[i] += landing_reward(landing)
+        penalties = np.array([0.0] + [weights.crash_penalty] * len(sim.LIMIT_REASONS) + [0.0, weights.water_penalty])
+        terminal[ended] = -penalties[codes]
+        rewards[ended] += terminal[ended]  # a touchdown's term is its landing's, added below
+        landed = np.zeros(n, dtype=bool)
+        table = {key: np.zeros(n, dtype=bool if key in ("on_pad", "success") else float) for key in LANDING_FIELDS}
+        for i in ended[codes == _TOUCHDOWN]:
+            landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)), self.config.quadrotor,
+                                     self.config.thresholds)
+            landed[i] = True
+            for key, value in landing.to_dict().items():
+                table[key][i] = value
+            terminal[i] = landing_reward(landing, weights)
+            rewards[i] += terminal[i]
         infos = {"termination_reason": reasons, "_termination_reason": terminated.copy()}
-        if landing_rows:
-            landed = np.zeros(n, dtype=bool)
-            landed[list(landing_rows)] = True
-            keys = next(iter(landing_rows.values())).keys()
-            table = {}
-            for key in keys:
-                column = np.zeros(n, dtype=bool if key in ("on_pad", "success") else float)
-                for i, row in landing_rows.items():
-                    column[i] = row[key]
-                table[key] = column
+        if landed.any():
+            for key in LANDING_FIELDS:
                 table[f"_{key}"] = landed.copy()
             infos["landing"] = table
             infos["_landing"] = landed
         return infos
-

@@ -25,7 +25,7 @@ def level_scenario(**overrides) -> Scenario:
     """Paper sea, quadrotor level and at rest well above the vessel."""
     base = dict(quad_position=(0.0, 0.0, 5.0), quad_attitude=(0.0, 0.0, 0.0))
     base.update(overrides)
-    return Scenario(**base)
+    return Scenario.monochromatic(**base)
 
 
 HOVER = np.array([QuadrotorParams().hover_thrust, 0.0, 0.0, 0.0])

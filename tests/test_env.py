@@ -1,5 +1,6 @@
 """Gymnasium API, touchdown event and metrics, determinism, rendering."""
 
+import json
 import math
 import subprocess
 import sys
@@ -13,7 +14,9 @@ from scipy.optimize import brentq
 
 import shiplanding_env
 from shiplanding_env import QuadrotorParams, Scenario
-from shiplanding_env.env import OBSERVATION_NAMES, landing_reward
+from shiplanding_env.env import OBSERVATION_NAMES
+from shiplanding_env.landing import Landing
+from shiplanding_env.reward import landing_reward
 
 
 def _check_env_warnings(env):
@@ -79,7 +82,7 @@ def test_observation_layout_matches_state():
     from shiplanding_env.dynamics import rotation_matrix
 
     gear = np.array([1.0, -2.0, 3.0]) - 0.1 * rotation_matrix(0.1, -0.05, 4.0)[:, 2]
-    assert math.hypot(*gear[:2]) > s.deck_radius  # over the water
+    assert math.hypot(*gear[:2]) > s.vessel.deck_radius  # over the water
     clearance = gear[2] - s.wave.height(gear[0], gear[1], 0.0)
     expected = [1.0, -2.0, 3.0 - deck.height(0), 0.2 - 0.5, 0.1, -0.3 - deck.heave_rate(0),
                 0.1, -0.05, 4.0 - 2 * math.pi, 0, 0, 0, deck.heave(0), deck.heave_rate(0),
@@ -91,7 +94,7 @@ def test_observation_layout_matches_state():
 def _descent_case(offset_x=0.3, thrust=7.0):
     """Level quad above the pad moving with the vessel, constant thrust, no drag."""
     params = QuadrotorParams(linear_drag=(0.0, 0.0, 0.0))
-    scenario = Scenario(phase=1.0, quad_position=(offset_x, 0.0, 2.0), quad_velocity=(0.5, 0.0, 0.0))
+    scenario = Scenario.monochromatic(phase=1.0, quad_position=(offset_x, 0.0, 2.0), quad_velocity=(0.5, 0.0, 0.0))
     return params, scenario, thrust
 
 
@@ -163,25 +166,30 @@ def test_shaping_potential_keeps_the_gear_above_the_waves_until_over_the_pad(dis
     from shiplanding_env.env import _OBS_HIGH, _OBS_LOW
 
     env = make_raw_env()
-    scenario = Scenario(amplitude=0.5, vessel_velocity=(0.0, 0.0), quad_position=(distance, 0.0, z))
-    sea = sim.sea_array(scenario, env.quadrotor)
-    obs = np.zeros(sim.OBS_SIZE, dtype=np.float32)
-    _, potential = sim.observe(scenario.initial_state(), 0.0, sea, _OBS_LOW, _OBS_HIGH, env._limits, obs)
+    scenario = Scenario.monochromatic(amplitude=0.5, vessel_velocity=(0.0, 0.0), quad_position=(distance, 0.0, z))
+    world = scenario.world_array(env.quadrotor.gear_height)
+    obs = np.zeros(len(_OBS_LOW), dtype=np.float32)
+    _, potential = sim.observe(scenario.initial_state(), 0.0, world, env.model, _OBS_LOW, _OBS_HIGH, obs,
+                               np.zeros(sim.WORK_SIZE))
     assert potential == pytest.approx(expected, abs=1e-12)
 
 
 def test_touchdown_reward_prefers_gentle_slow_landings_at_the_peak():
-    ideal = {"on_pad": True, "success": True, "impact_velocity": 0.0, "peak_height_error": 0.0,
-             "horizontal_speed": 0.0}
-    assert landing_reward(ideal) == pytest.approx(20.0)
+    ideal = {"time": 1.0, "peak_time_error": 0.0, "offset": 0.0, "tilt": 0.0, "on_pad": True, "success": True,
+             "impact_velocity": 0.0, "peak_height_error": 0.0, "horizontal_speed": 0.0}
+
+    def reward(**changes):
+        return landing_reward(Landing(**{**ideal, **changes}))
+
+    assert reward() == pytest.approx(20.0)
     # Each term costs what the docstring says, and is capped.
-    assert landing_reward({**ideal, "impact_velocity": -0.4}) == pytest.approx(18.0)
-    assert landing_reward({**ideal, "peak_height_error": 0.1}) == pytest.approx(18.0)
-    assert landing_reward({**ideal, "horizontal_speed": 1.0}) == pytest.approx(15.0)
-    assert landing_reward({**ideal, "horizontal_speed": 9.0}) == pytest.approx(10.0)
-    assert landing_reward({**ideal, "success": False}) == pytest.approx(10.0)
+    assert reward(impact_velocity=-0.4) == pytest.approx(18.0)
+    assert reward(peak_height_error=0.1) == pytest.approx(18.0)
+    assert reward(horizontal_speed=1.0) == pytest.approx(15.0)
+    assert reward(horizontal_speed=9.0) == pytest.approx(10.0)
+    assert reward(success=False) == pytest.approx(10.0)
     # Off the pad every touchdown costs the same, whatever its speed.
-    assert landing_reward({**ideal, "on_pad": False, "success": False}) == -10.0
+    assert reward(on_pad=False, success=False) == -10.0
 
 
 def test_flight_envelope_terminates_with_reason():
@@ -220,10 +228,10 @@ def test_reset_samples_documented_distribution():
     for seed in range(30):
         env.reset(seed=seed)
         s = env.scenario
-        assert math.sqrt(2) * 0.8 <= math.hypot(*s.wave_vector) <= math.sqrt(2) * 1.2
-        assert 0.4 <= s.amplitude <= 0.6 and 0.3 <= math.hypot(*s.vessel_velocity) <= 0.7
-        assert 2.0 <= math.hypot(*s.quad_position[:2]) <= 4.0 and 2.0 <= s.quad_position[2] <= 3.0
-        assert s.quad_position[2] > s.reference_altitude
+        assert math.sqrt(2) * 0.8 <= math.hypot(*s.wave.wave_vector) <= math.sqrt(2) * 1.2
+        assert 0.4 <= s.wave.amplitude <= 0.6 and 0.3 <= math.hypot(*s.vessel.velocity) <= 0.7
+        assert 2.0 <= math.hypot(*s.start.position[:2]) <= 4.0 and 2.0 <= s.start.position[2] <= 3.0
+        assert s.start.position[2] > s.reference_altitude
 
 
 def test_rgb_array_render_shows_a_picture():
@@ -282,14 +290,14 @@ def test_bad_constructor_arguments_raise(kwargs, message):
     ({"vessel_velocity": (20.0, 0.0)}, "vessel speed"),
     ({"wave_vector": (1.0, 0.0), "vessel_velocity": (math.sqrt(9.81), 0.0)}, "encounter period"),
     ({"pad_radius": 2.0}, "pad_radius"),
-    ({"quad_position": (0.0, 0.0, 0.2)}, "quad_position"),
-    ({"quad_position": (0.0, float("inf"), 3.0)}, "quad_position"),
-    ({"quad_attitude": (1.5, 0.0, 0.0)}, "quad_attitude"),
+    ({"quad_position": (0.0, 0.0, 0.2)}, "start position"),
+    ({"quad_position": (0.0, float("inf"), 3.0)}, "StartState.position"),
+    ({"quad_attitude": (1.5, 0.0, 0.0)}, "StartState.attitude"),
     ({"reference_altitude": 0.3}, "reference_altitude"),
 ])
 def test_bad_scenario_values_raise(kwargs, message):
     with pytest.raises(ValueError, match=message):
-        Scenario(**kwargs)
+        Scenario.monochromatic(**kwargs)
 
 
 def test_bad_reset_options_raise():
@@ -299,14 +307,16 @@ def test_bad_reset_options_raise():
     with pytest.raises(ValueError, match="Scenario"):
         env.reset(options={"scenario": {"amplitude": 0.5}})
     with pytest.raises(ValueError, match="flight envelope"):
-        env.reset(options={"scenario": Scenario(quad_position=(30.0, 0.0, 3.0))})
+        env.reset(options={"scenario": Scenario.monochromatic(quad_position=(30.0, 0.0, 3.0))})
     with pytest.raises(ValueError, match="QuadrotorParams.mass"):
         QuadrotorParams(mass=-1.0)
 
 
 def test_scenario_round_trips_through_dict():
-    s = Scenario(phase=0.4, quad_position=(1.0, 2.0, 3.0))
-    assert Scenario(**s.to_dict()) == s
+    s = Scenario.monochromatic(phase=0.4, quad_position=(1.0, 2.0, 3.0))
+    assert Scenario.from_dict(json.loads(json.dumps(s.to_dict()))) == s
+    with pytest.raises(ValueError, match="Scenario.to_dict"):
+        Scenario.from_dict({"sea": [[1.0, 1.0, 0.5, 0.0]]})
 
 
 def test_attitude_mode_hovers_at_zero_and_tracks_commands():

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from evaluate import cli, runner
-from evaluate.metrics import control_effort, recompute_landing
+from evaluate.metrics import control_effort
 from evaluate.stats import bootstrap_median_ci, describe, interquartile_mean, wilson_interval
 from evaluate.suites import make_suite
-from shiplanding_env import QuadrotorParams, Scenario
+from shiplanding_env import QuadrotorParams, Scenario, landing_report
 
 FAST = ["--episodes", "2", "--jobs", "1", "--no-progress"]
 
@@ -28,20 +28,20 @@ def test_control_effort_of_known_inputs():
 
 
 def test_landing_figures_recomputed_from_a_synthetic_touchdown():
-    s = Scenario(phase=0.0)  # deck at its crest at t = 0, 2 pi / T_max later again
+    s = Scenario.monochromatic(phase=0.0)  # deck at its crest at t = 0, 2 pi / T_max later again
     period = s.deck.encounter_period
     t_c = 2 * period + 0.05  # just after the third crest
     state = np.zeros(12)
     vessel = s.vessel.horizontal_position(t_c)
     state[:3] = (vessel[0] + 0.3, vessel[1] - 0.4, s.deck.height(t_c) + 0.1)  # 0.5 m off centre
-    state[3:6] = (s.vessel_velocity[0] + 0.3, s.vessel_velocity[1], -0.6)
-    landing = recompute_landing(np.array([0.0, t_c]), np.array([state, state]), s, QuadrotorParams())
-    assert landing["peak_time_error"] == pytest.approx(0.05, abs=1e-9)
-    assert landing["peak_height_error"] == pytest.approx(0.5 * (1 - math.cos(s.deck.rate * 0.05)), abs=1e-12)
-    assert landing["offset"] == pytest.approx(0.5)
-    assert landing["horizontal_speed"] == pytest.approx(0.3)
-    assert landing["impact_velocity"] == pytest.approx(-0.6 - s.deck.heave_rate(t_c))
-    assert landing["on_pad"] and landing["tilt"] == 0.0
+    state[3:6] = (s.vessel.velocity[0] + 0.3, s.vessel.velocity[1], -0.6)
+    landing = landing_report(state, t_c, s, QuadrotorParams())
+    assert landing.peak_time_error == pytest.approx(0.05, abs=1e-9)
+    assert landing.peak_height_error == pytest.approx(0.5 * (1 - math.cos(s.deck.rate * 0.05)), abs=1e-12)
+    assert landing.offset == pytest.approx(0.5)
+    assert landing.horizontal_speed == pytest.approx(0.3)
+    assert landing.impact_velocity == pytest.approx(-0.6 - s.deck.heave_rate(t_c))
+    assert landing.on_pad and landing.tilt == 0.0
 
 
 def test_statistics_with_known_answers():
@@ -61,10 +61,10 @@ def test_suites_are_deterministic_prefixes_with_documented_ranges():
     a, b = make_suite("random", 30, seed=4), make_suite("random", 10, seed=4)
     assert a[:10] == b and a != make_suite("random", 30, seed=5)
     for s in a:
-        assert 0.5 <= math.hypot(*s.wave_vector) <= 2.0 and 0.2 <= s.amplitude <= 0.8
-        assert math.hypot(*s.vessel_velocity) <= 1.5
+        assert 0.5 <= math.hypot(*s.wave.wave_vector) <= 2.0 and 0.2 <= s.wave.amplitude <= 0.8
+        assert math.hypot(*s.vessel.velocity) <= 1.5
     for s in make_suite("paper", 10):
-        assert s.wave_vector == (1.0, 1.0) and s.amplitude == 0.5 and s.vessel_velocity == (0.5, 0.0)
+        assert s.wave.wave_vector == (1.0, 1.0) and s.wave.amplitude == 0.5 and s.vessel.velocity == (0.5, 0.0)
 
 
 @pytest.fixture(scope="module")
@@ -99,8 +99,8 @@ def test_cli_end_to_end_writes_every_output(full_run, capsys):
 def test_saved_trajectories_reproduce_the_csv_metrics(full_run):
     rows = {(r["controller"], r["episode"]): r for r in _rows(full_run / "episodes.csv")}
     data = np.load(full_run / "trajectories" / "nmpc_00000.npz")
-    scenario = Scenario(**json.loads(str(data["scenario_json"])))
-    landing = recompute_landing(data["time"], data["quad_state"], scenario, QuadrotorParams())
+    scenario = Scenario.from_dict(json.loads(str(data["scenario_json"])))
+    landing = landing_report(data["quad_state"][-1], float(data["time"][-1]), scenario, QuadrotorParams()).to_dict()
     row = rows[("nmpc", "0")]
     for key in ("peak_time_error", "peak_height_error", "impact_velocity", "offset"):
         assert landing[key] == pytest.approx(float(row[key]), abs=1e-12)

@@ -14,7 +14,7 @@ from shiplanding_env.dynamics import (
     rotation_matrix,
     state_derivative,
 )
-from shiplanding_env.simulator import _derivative, saturate_input
+from shiplanding_env.simulator import _derivative, model_array, saturate_input
 
 G = 9.81
 
@@ -36,7 +36,7 @@ def test_compiled_and_casadi_derivative_equal_the_python_definition():
     x, u = _random_states(np.random.default_rng(1), 200)
     for xi, ui in zip(x, u):
         reference = np.array(state_derivative(xi, ui, c))
-        np.testing.assert_allclose(np.array(_derivative(xi, ui, c)), reference, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(np.array(_derivative(xi, ui, c, np.zeros(6))), reference, rtol=0, atol=1e-10)
         np.testing.assert_allclose(np.array(f(xi, ui)).ravel(), reference, rtol=0, atol=1e-10)
 
 
@@ -124,13 +124,14 @@ def test_saturation_clips_squared_rotor_speeds():
     applied = np.empty(4)
     rng = np.random.default_rng(3)
     low, high = p.input_box()
+    model = model_array(p, 0.1, 5, 0, (0.0, 0.0, 0.0), (1.0,) * 5, np.zeros(6))
     for _ in range(200):
         request = rng.uniform(low * 1.5, high * 1.5)
-        saturate_input(request, mix, mix_inv, w_lo, w_hi, applied, np.empty(4))
+        saturate_input(request, model, applied, np.empty(4))
         w = mix_inv @ applied
         assert np.all(w >= w_lo - 1e-6) and np.all(w <= w_hi + 1e-6)
         np.testing.assert_allclose(w, np.clip(mix_inv @ request, w_lo, w_hi), atol=1e-6)
-    saturate_input(HOVER, mix, mix_inv, w_lo, w_hi, applied, np.empty(4))
+    saturate_input(HOVER, model, applied, np.empty(4))
     np.testing.assert_allclose(applied, HOVER, atol=1e-12)
     assert high[0] == pytest.approx(4 * p.thrust_factor * p.rotor_speed_max**2)
     assert 2.4 < high[0] / p.hover_thrust < 2.8

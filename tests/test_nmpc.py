@@ -7,13 +7,19 @@ import controllers
 from controllers.nmpc import SwitchedNMPC
 from controllers.ocp import NX, LandingOCP
 from controllers.rollout import run_episode
-from controllers.switching import gamma, steps_to_peak, switched_weights, xi
+from controllers.switching import gamma, steps_to_peak, xi
 from shiplanding_env import QuadrotorParams, Scenario
 
 
 @pytest.fixture(scope="module")
 def nmpc():
     return controllers.make("nmpc")
+
+
+def _switched_weights(gamma_value, q_b, q_a):
+    """``(Q_B,gamma, Q_A,gamma) = (xi Q_B, (1 - xi) Q_A)``, eqs. (18)-(19)."""
+    w = xi(gamma_value)
+    return w * q_b, (1.0 - w) * q_a
 
 
 def test_steps_to_peak_is_floor_of_time_over_ts():
@@ -30,10 +36,10 @@ def test_gamma_xi_and_weight_switching():
     assert gamma(20, 25) == -5 and gamma(20, 20) == 0 and gamma(20, 3) == 17
     assert xi(-5) == 1.0 and xi(0) == 0.0 and xi(17) == 0.0  # eq. (20)
     q = np.eye(2)
-    q_b, q_a = switched_weights(-1, 2 * q, 3 * q)  # peak outside the horizon: approach
+    q_b, q_a = _switched_weights(-1, 2 * q, 3 * q)  # peak outside the horizon: approach
     np.testing.assert_array_equal(q_b, 2 * q)
     np.testing.assert_array_equal(q_a, 0 * q)
-    q_b, q_a = switched_weights(0, 2 * q, 3 * q)  # peak inside: land
+    q_b, q_a = _switched_weights(0, 2 * q, 3 * q)  # peak inside: land
     np.testing.assert_array_equal(q_b, 0 * q)
     np.testing.assert_array_equal(q_a, 3 * q)
 
@@ -47,7 +53,7 @@ def test_prediction_model_equals_env_physics():
     env = ShipLandingEnv(control_period=0.1, substeps=2)
     rng = np.random.default_rng(0)
     for _ in range(20):
-        scenario = Scenario(quad_position=(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(3, 6)),
+        scenario = Scenario.monochromatic(quad_position=(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(3, 6)),
                             quad_velocity=tuple(rng.uniform(-1, 1, 3)),
                             quad_attitude=tuple(rng.uniform(-0.5, 0.5, 3)))
         env.reset(options={"scenario": scenario})
@@ -74,10 +80,10 @@ def test_lands_at_the_peak_in_the_paper_scenario(nmpc):
     episode = run_episode(nmpc, Scenario.paper())
     landing = episode.landing
     assert episode.termination_reason == "touchdown"
-    assert landing["success"] and landing["on_pad"]
-    assert landing["peak_height_error"] <= 0.02
-    assert abs(landing["impact_velocity"]) <= 0.3
-    assert abs(landing["peak_time_error"]) <= 0.1
+    assert landing.success and landing.on_pad
+    assert landing.peak_height_error <= 0.02
+    assert abs(landing.impact_velocity) <= 0.3
+    assert abs(landing.peak_time_error) <= 0.1
     stages = [d.stage for d in nmpc.history]
     assert stages[0] == 1 and stages[-1] == 2 and stages == sorted(stages)  # approach first, then land
     first_landing = stages.index(2)
@@ -88,19 +94,35 @@ def test_lands_at_the_peak_in_the_paper_scenario(nmpc):
     assert all(d.solver == "qp" for d in nmpc.history[1:])
 
 
-def test_injected_solver_failures_fall_back_and_are_counted(nmpc):
+def _fail_next(monkeypatch, ocp, method: str, count: int) -> None:
+    """Make the next ``count`` calls of ``ocp.<method>`` report a failed solve (the solver's own outcome)."""
+    real = getattr(type(ocp), method)
+    left = {"n": count}
+
+    def failing(self, *args, **kwargs):
+        z, ok, status = real(self, *args, **kwargs)
+        if left["n"] > 0:
+            left["n"] -= 1
+            return z, False, "injected failure"
+        return z, ok, status
+
+    monkeypatch.setattr(type(ocp), method, failing)
+
+
+def test_injected_solver_failures_fall_back_and_are_counted(nmpc, monkeypatch):
     scenario = Scenario.paper()
-    nmpc.reset(scenario)
     import gymnasium as gym
 
     env = gym.make("ShipLanding-v0")
     obs, _ = env.reset(options={"scenario": scenario})
+    nmpc.reset(env.unwrapped.briefing())
     obs, *_ = env.step(nmpc.act(obs))
-    nmpc.inject_failures(qp=2)
+    _fail_next(monkeypatch, nmpc.ocp, "solve_qp", 2)
     for _ in range(2):
         obs, *_ = env.step(nmpc.act(obs))
         assert nmpc.last_diagnostics.solver == "ipopt" and nmpc.last_diagnostics.qp_failed
-    nmpc.inject_failures(qp=1, ipopt=1)
+    _fail_next(monkeypatch, nmpc.ocp, "solve_qp", 1)
+    _fail_next(monkeypatch, nmpc.ocp, "solve_nlp", 1)
     action = nmpc.act(obs)
     assert nmpc.last_diagnostics.solver == "shifted" and np.all(np.isfinite(action))
     assert nmpc.qp_failures == 3 and nmpc.ipopt_failures == 1
@@ -111,12 +133,12 @@ def test_injected_solver_failures_fall_back_and_are_counted(nmpc):
 
 def test_naive_baseline_lands_off_peak_where_nmpc_waits(nmpc):
     for phase in (0.0, 2.0):
-        scenario = Scenario(phase=phase)
+        scenario = Scenario.monochromatic(phase=phase)
         naive = run_episode(controllers.make("naive"), scenario).landing
         timed = run_episode(nmpc, scenario).landing
-        assert naive is not None and timed["success"]
-        assert naive["peak_height_error"] > 0.05 > 0.02 > timed["peak_height_error"]
-        assert abs(naive["impact_velocity"]) > abs(timed["impact_velocity"]) + 0.5
+        assert naive is not None and timed.success
+        assert naive.peak_height_error > 0.05 > 0.02 > timed.peak_height_error
+        assert abs(naive.impact_velocity) > abs(timed.impact_velocity) + 0.5
 
 
 def test_diagnostics_exposed(nmpc):

@@ -6,9 +6,9 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import shiplanding_env
-from shiplanding_env import simulator as sim
-from shiplanding_env.scenario import paper_scenario_from_uniforms
+from shiplanding_env.samplers import PaperSampler
 from shiplanding_env.vector import PARALLEL_THRESHOLD, ShipLandingVectorEnv
+from shiplanding_env.world import world_size
 
 
 def _pair(n, autoreset, **kwargs):
@@ -79,14 +79,14 @@ def test_torque_actions_match_too():
 
 def test_compiled_scenario_sampling_equals_the_python_sampler():
     rng = np.random.default_rng(5)
-    params = shiplanding_env.QuadrotorParams()
-    template = sim.sea_array(shiplanding_env.Scenario(), params)
-    sea, state = np.zeros(sim.SEA_SIZE), np.zeros(12)
-    for _ in range(50):
-        u = rng.random(12)
-        scenario = paper_scenario_from_uniforms(u.tolist())
-        sim.paper_scenario_arrays(u, template, sea, state)
-        np.testing.assert_allclose(sea, sim.sea_array(scenario, params), rtol=1e-14, atol=1e-14)
+    gear = shiplanding_env.QuadrotorParams().gear_height
+    sampler = PaperSampler()
+    u = rng.random((50, 12))
+    worlds, states = np.zeros((50, world_size(1))), np.zeros((50, 12))
+    sampler.fill(u, worlds, states, gear)  # compiled
+    for row, world, state in zip(u, worlds, states):
+        scenario = sampler.from_uniforms(row.tolist())
+        np.testing.assert_allclose(world, scenario.world_array(gear), rtol=1e-14, atol=1e-14)
         np.testing.assert_allclose(state, scenario.initial_state(), rtol=1e-14, atol=1e-14)
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 DEFAULT_CONFIG = Path(__file__).with_name("ppo.json")
@@ -11,34 +11,39 @@ DEFAULT_CONFIG = Path(__file__).with_name("ppo.json")
 
 @dataclass(frozen=True)
 class TrainConfig:
-    """Every knob of a training run; :func:`load_config` checks names and values."""
+    """Every knob of a training run; :func:`load_config` checks names and values.
 
-    env_id: str = "ShipLanding-v0"
-    env_kwargs: dict = field(default_factory=lambda: {"action_mode": "attitude"})
-    n_envs: int = 8
-    vec_env: str = "native"
-    total_timesteps: int = 4_000_000
-    seed: int = 0
-    policy: str = "MlpPolicy"
-    net_arch: tuple[int, ...] = (128, 128)
-    learning_rate: float = 3e-4
-    learning_rate_schedule: str = "linear"
-    n_steps: int = 512
-    batch_size: int = 512
-    n_epochs: int = 10
-    gamma: float = 0.99
-    gae_lambda: float = 0.95
-    clip_range: float = 0.2
-    ent_coef: float = 0.0
-    vf_coef: float = 0.5
-    max_grad_norm: float = 0.5
-    normalize_observations: bool = True
-    normalize_rewards: bool = False
-    eval_freq: int = 50_000
-    eval_episodes: int = 50
-    eval_seed: int = 1_000_000
-    checkpoint_freq: int = 100_000
-    torch_threads: int = 1
+    The defaults live in one place, ``train/ppo.json`` (the shipped agent's configuration):
+    a config file only needs the keys it changes.
+    """
+
+    env_id: str
+    env_kwargs: dict
+    n_envs: int
+    vec_env: str
+    total_timesteps: int
+    seed: int
+    policy: str
+    net_arch: tuple[int, ...]
+    learning_rate: float
+    learning_rate_schedule: str
+    n_steps: int
+    batch_size: int
+    n_epochs: int
+    gamma: float
+    gae_lambda: float
+    clip_range: float
+    ent_coef: float
+    vf_coef: float
+    max_grad_norm: float
+    normalize_observations: bool
+    normalize_rewards: bool
+    eval_freq: int
+    eval_episodes: int
+    eval_seed: int
+    checkpoint_freq: int
+    torch_threads: int
+
 
     def __post_init__(self) -> None:
         positive_ints = ("n_envs", "total_timesteps", "n_steps", "batch_size", "n_epochs", "eval_freq",
@@ -90,9 +95,7 @@ class TrainConfig:
         return d
 
 
-def load_config(path: str | Path = DEFAULT_CONFIG, **overrides) -> TrainConfig:
-    """Read a JSON config, apply non-None ``overrides``, validate. Unknown keys are errors."""
-    path = Path(path)
+def _read(path: Path) -> dict:
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
@@ -105,5 +108,13 @@ def load_config(path: str | Path = DEFAULT_CONFIG, **overrides) -> TrainConfig:
     unknown = sorted(set(data) - known)
     if unknown:
         raise ValueError(f"unknown config key(s) {unknown} in {str(path)!r}; expected keys from {sorted(known)}")
+    return data
+
+
+def load_config(path: str | Path = DEFAULT_CONFIG, **overrides) -> TrainConfig:
+    """The defaults of ``train/ppo.json``, then the keys of the JSON config at ``path``, then the
+    non-None ``overrides``; validated. Unknown keys are errors."""
+    data = _read(DEFAULT_CONFIG)
+    data.update(_read(Path(path)))
     data.update({k: v for k, v in overrides.items() if v is not None})
     return TrainConfig(**data)

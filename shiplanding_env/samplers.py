@@ -1,0 +1,235 @@
+"""Scenario samplers: the one seam between a random stream and the scenarios episodes start from.
+
+A :class:`ScenarioSampler` turns a ``numpy.random.Generator`` into a :class:`Scenario`. The
+single env calls ``sample(env.np_random)`` at each reset; the native vector env calls the same
+method on each sub-env's generator in the same order, so both see the same scenarios. A
+:class:`UniformScenarioSampler` draws a fixed number of U(0, 1) variates per scenario
+(``rng.random(draws)``); the vector env then draws them in blocks and can fill many worlds at
+once (:meth:`UniformScenarioSampler.fill`), which the paper sampler does in compiled code.
+
+Samplers are registered by name (:func:`register_sampler`, :func:`make_sampler`); the env's
+``scenario_sampler`` argument takes a name, a sampler or a plain ``rng -> Scenario`` callable.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from shiplanding_env.dynamics import PITCH, ROLL, YAW, X, Y, Z
+from shiplanding_env.scenario import Scenario
+from shiplanding_env.world import HEADER_SIZE, W_VESSEL_VX, W_VESSEL_VY, finish_header, set_component
+
+
+class ScenarioSampler:
+    """Draws one :class:`Scenario` from ``rng`` per call (the seam for new scenario distributions).
+
+    ``max_components`` is the most wave components a drawn sea can have (the vector env sizes its
+    world arrays by it).
+    """
+
+    max_components: int = 1
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        raise NotImplementedError
+
+    def __call__(self, rng: np.random.Generator) -> Scenario:
+        return self.sample(rng)
+
+
+class CallableSampler(ScenarioSampler):
+    """A plain ``rng -> Scenario`` function as a sampler."""
+
+    def __init__(self, function: Callable[[np.random.Generator], Scenario], max_components: int = 1) -> None:
+        if not callable(function):
+            raise ValueError(f"a scenario sampler must be callable(rng) -> Scenario, got {function!r}")
+        self.function = function
+        self.max_components = int(max_components)
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        scenario = self.function(rng)
+        if not isinstance(scenario, Scenario):
+            raise ValueError(f"scenario sampler {self.function!r} returned {type(scenario).__name__}, "
+                             "expected a shiplanding_env.Scenario")
+        return scenario
+
+
+class UniformScenarioSampler(ScenarioSampler):
+    """A sampler that makes each scenario from ``draws`` U(0, 1) variates, ``from_uniforms(u)``."""
+
+    draws: int = 0
+
+    def from_uniforms(self, u) -> Scenario:
+        raise NotImplementedError
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        return self.from_uniforms(rng.random(self.draws).tolist())
+
+    def fill(self, uniforms: np.ndarray, worlds: np.ndarray, states: np.ndarray, gear_height: float) -> None:
+        """World arrays and initial states of the scenarios made from each row of ``uniforms``.
+
+        The default builds each :class:`Scenario` in Python; a sampler with compiled formulas
+        overrides it (the results must be the same).
+        """
+        for row, world, state in zip(uniforms, worlds, states):
+            scenario = self.from_uniforms(row.tolist())
+            scenario.world_array(gear_height, world)
+            state[:] = scenario.initial_state()
+
+
+def paper_parameters(u):
+    """The paper distribution's scenario parameters from 12 U(0, 1) draws (written once: the Python
+    sampler and the compiled one both call this).
+
+    Returns ``(kx, ky, amplitude, phase, vessel_vx, vessel_vy, x, y, z, roll, pitch, yaw)``.
+    """
+    k_norm = math.sqrt(2.0) * (0.8 + 0.4 * u[0])
+    k_dir = (45.0 - 15.0 + 30.0 * u[1]) * (math.pi / 180.0)
+    speed = 0.3 + 0.4 * u[4]
+    heading = (-15.0 + 30.0 * u[5]) * (math.pi / 180.0)
+    distance = 2.0 + 2.0 * u[6]
+    bearing = 2.0 * math.pi * u[7]
+    return (k_norm * math.cos(k_dir), k_norm * math.sin(k_dir), 0.4 + 0.2 * u[2], 2.0 * math.pi * u[3],
+            speed * math.cos(heading), speed * math.sin(heading), distance * math.cos(bearing),
+            distance * math.sin(bearing), 2.0 + u[8], -0.05 + 0.1 * u[9], -0.05 + 0.1 * u[10],
+            (math.pi / 6) * (2.0 * u[11] - 1.0))
+
+
+def _fill_paper(uniforms, template, worlds, states):
+    """Compiled :meth:`PaperSampler.fill`: the default Scenario's world (``template``) with the drawn fields."""
+    for i in range(uniforms.shape[0]):
+        kx, ky, amplitude, phase, vvx, vvy, x, y, z, roll, pitch, yaw = paper_parameters(uniforms[i])
+        world, state = worlds[i], states[i]
+        world[:] = 0.0
+        world[: template.shape[0]] = template
+        world[W_VESSEL_VX] = vvx
+        world[W_VESSEL_VY] = vvy
+        set_component(world, 0, kx, ky, amplitude, phase)
+        finish_header(world)
+        state[:] = 0.0
+        state[X], state[Y], state[Z] = x, y, z
+        state[ROLL], state[PITCH], state[YAW] = roll, pitch, yaw
+
+
+_fill_paper_compiled = None
+
+
+class PaperSampler(UniformScenarioSampler):
+    """Scenarios around the paper's setting (ShipLanding-v0's ``reset`` distribution).
+
+    ============================  ==============================================
+    wave vector magnitude          sqrt(2) * U(0.8, 1.2) rad/m
+    wave direction                 45 deg + U(-15, 15) deg
+    amplitude (MWH)                U(0.4, 0.6) m
+    phase                          U(0, 2 pi)
+    vessel speed / heading         U(0.3, 0.7) m/s / U(-15, 15) deg from +x
+    quadrotor horizontal offset    U(2, 4) m from the vessel at a bearing U(0, 2 pi)
+    quadrotor altitude             U(2.0, 3.0) m (above A_ref = 1.5 m)
+    roll, pitch / yaw              U(-0.05, 0.05) rad each / U(-pi/6, pi/6) rad
+    velocity and body rates        zero
+    ============================  ==============================================
+    """
+
+    draws = 12
+    max_components = 1
+
+    def from_uniforms(self, u) -> Scenario:
+        kx, ky, amplitude, phase, vvx, vvy, x, y, z, roll, pitch, yaw = paper_parameters(u)
+        return Scenario.monochromatic(wave_vector=(kx, ky), amplitude=amplitude, phase=phase,
+                                      vessel_velocity=(vvx, vvy), quad_position=(x, y, z),
+                                      quad_attitude=(roll, pitch, yaw))
+
+    def fill(self, uniforms, worlds, states, gear_height) -> None:
+        global _fill_paper_compiled
+        if _fill_paper_compiled is None:
+            from shiplanding_env.simulator import compile_with_world
+
+            _fill_paper_compiled = compile_with_world(_fill_paper, paper_parameters)
+        template = Scenario().world_array(gear_height)[:HEADER_SIZE]
+        _fill_paper_compiled(np.ascontiguousarray(uniforms), template, worlds, states)
+
+
+PAPER_SAMPLE_SIZE = PaperSampler.draws
+
+
+def sample_paper_scenario(rng: np.random.Generator) -> Scenario:
+    """Draw a scenario of the paper distribution (see :class:`PaperSampler`)."""
+    return PaperSampler().sample(rng)
+
+
+def paper_scenario_from_uniforms(u) -> Scenario:
+    """The scenario :class:`PaperSampler` makes from its 12 U(0, 1) draws ``u``."""
+    return PaperSampler().from_uniforms(u)
+
+
+def _hover_start(rng: np.random.Generator) -> dict:
+    """Quadrotor start: hovering 2-4 m from the vessel at any bearing, 2-3 m up."""
+    distance, bearing, altitude = rng.uniform(2.0, 4.0), rng.uniform(0.0, 2 * math.pi), rng.uniform(2.0, 3.0)
+    roll, pitch = rng.uniform(-0.05, 0.05, size=2)
+    return {
+        "quad_position": (distance * math.cos(bearing), distance * math.sin(bearing), altitude),
+        "quad_attitude": (float(roll), float(pitch), float(rng.uniform(-math.pi / 6, math.pi / 6))),
+    }
+
+
+class PaperSeaSampler(ScenarioSampler):
+    """The paper's own sea and vessel (k = [1, 1] rad/m, A = 0.5 m, vessel 0.5 m/s along x); wave
+    phase U(0, 2 pi) and the hovering start vary (the ``paper`` evaluation suite)."""
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        return Scenario.monochromatic(phase=float(rng.uniform(0.0, 2 * math.pi)), **_hover_start(rng))
+
+
+class RandomSeaSampler(ScenarioSampler):
+    """A wider sea (the ``random`` evaluation suite): wave direction U(0, 360) deg, |k| U(0.5, 2.0)
+    rad/m (wavelength 3.1-12.6 m), amplitude U(0.2, 0.8) m, vessel speed U(0, 1.5) m/s at a heading
+    U(0, 360) deg, phase U(0, 2 pi); the hovering start as in the paper suite."""
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        direction, k = rng.uniform(0.0, 2 * math.pi), rng.uniform(0.5, 2.0)
+        amplitude = rng.uniform(0.2, 0.8)
+        speed, heading = rng.uniform(0.0, 1.5), rng.uniform(0.0, 2 * math.pi)
+        phase = rng.uniform(0.0, 2 * math.pi)
+        return Scenario.monochromatic(
+            wave_vector=(k * math.cos(direction), k * math.sin(direction)), amplitude=float(amplitude),
+            phase=float(phase), vessel_velocity=(speed * math.cos(heading), speed * math.sin(heading)),
+            **_hover_start(rng))
+
+
+_SAMPLERS: dict[str, Callable[[], ScenarioSampler]] = {}
+
+
+def register_sampler(name: str, factory: Callable[[], ScenarioSampler]) -> None:
+    """Make ``make_sampler(name)`` (and ``scenario_sampler=name``) build ``factory()``."""
+    _SAMPLERS[name] = factory
+
+
+def available_samplers() -> list[str]:
+    return sorted(_SAMPLERS)
+
+
+def make_sampler(sampler) -> ScenarioSampler:
+    """A sampler from a registered name, a :class:`ScenarioSampler` or an ``rng -> Scenario`` callable."""
+    if isinstance(sampler, ScenarioSampler):
+        return sampler
+    if isinstance(sampler, str):
+        if sampler not in _SAMPLERS:
+            raise ValueError(f"unknown scenario sampler {sampler!r}; expected one of {available_samplers()}")
+        return _SAMPLERS[sampler]()
+    if sampler is sample_paper_scenario:
+        return PaperSampler()
+    if callable(sampler):
+        return CallableSampler(sampler)
+    raise ValueError(f"scenario_sampler must be a sampler name, a ScenarioSampler or callable(rng) -> Scenario, "
+                     f"got {sampler!r}")
+
+
+register_sampler("paper-distribution", PaperSampler)
+register_sampler("paper", PaperSeaSampler)
+register_sampler("random", RandomSeaSampler)
+
+__all__ = ["CallableSampler", "PaperSampler", "PaperSeaSampler", "RandomSeaSampler", "ScenarioSampler",
+           "UniformScenarioSampler", "available_samplers", "make_sampler", "register_sampler",
+           "sample_paper_scenario"]
