@@ -104,7 +104,8 @@ def make_figures(out: Path) -> dict:
     fig.savefig(out / "paper_figures.png", dpi=100)
     plt.close(fig)
     save_render(out, scenario)
-    return {"landing": episode.landing.to_dict() if episode.landing else None, "termination_reason": episode.termination_reason, "switch_time": switch,
+    landing = episode.landing.to_dict() if episode.landing else None
+    return {"landing": landing, "termination_reason": episode.termination_reason, "switch_time": switch,
             "qp_failures": controller.qp_failures, "ipopt_failures": controller.ipopt_failures}
 
 
