@@ -147,3 +147,24 @@ def test_sb3_adapter_matches_dummy_vec_env():
             assert i_n[i]["TimeLimit.truncated"] == i_d[i]["TimeLimit.truncated"]
             assert i_n[i]["episode"]["l"] == i_d[i]["episode"]["l"]
     assert dones_seen > 10
+
+
+@pytest.mark.parametrize("sampler", ["random", "paper"])
+def test_registered_python_samplers_match_single_envs(sampler):
+    """Samplers without compiled formulas: the vector env prepares each next scenario from the sub-env's
+    generator in the single env's order, so autoresets start the same episodes."""
+    sync, native = _pair(6, AutoresetMode.NEXT_STEP, action_mode="attitude", scenario_sampler=sampler)
+    np.testing.assert_array_equal(sync.reset(seed=3)[0], native.reset(seed=3)[0])
+    rng = np.random.default_rng(1)
+    restarts = 0
+    for _ in range(150):
+        actions = _descending_actions(rng, 6)
+        o_s, r_s, te_s, tr_s, _ = sync.step(actions)
+        o_n, r_n, te_n, tr_n, _ = native.step(actions)
+        np.testing.assert_allclose(o_n, o_s, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(r_n, r_s, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(te_n, te_s)
+        restarts += int(te_s.sum())
+    assert restarts >= 6
+    for i in range(6):
+        assert native.unwrapped.scenario(i) == sync.envs[i].unwrapped.scenario
