@@ -303,7 +303,10 @@ class ShipLandingEnv(gym.Env):
 
     def _observation(self) -> np.ndarray:
         obs = self._obs.copy()
-        return obs if self.disturbance is None else self.disturbance.observation(0, obs)
+        if self.disturbance is None:
+            return obs
+        # Disturbed observations are clipped to the observation space, as the true ones are.
+        return np.clip(self.disturbance.observation(0, obs), _OBS_LOW, _OBS_HIGH).astype(np.float32)
 
     def step(self, action):
         if self._done:

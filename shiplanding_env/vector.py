@@ -199,7 +199,7 @@ class ShipLandingVectorEnv(VectorEnv):
         obs = self._obs[indices]
         if self.disturbance is not None:
             for row, i in enumerate(indices):
-                obs[row] = self.disturbance.observation(int(i), obs[row])
+                obs[row] = np.clip(self.disturbance.observation(int(i), obs[row]), _OBS_LOW, _OBS_HIGH)
         return obs
 
     def step(self, actions):
