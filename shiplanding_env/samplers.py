@@ -135,6 +135,9 @@ class PaperSampler(UniformScenarioSampler):
     draws = 12
     max_components = 1
 
+    def __init__(self) -> None:
+        self._templates: dict[float, np.ndarray] = {}
+
     def from_uniforms(self, u) -> Scenario:
         kx, ky, amplitude, phase, vvx, vvy, x, y, z, roll, pitch, yaw = paper_parameters(u)
         return Scenario.monochromatic(wave_vector=(kx, ky), amplitude=amplitude, phase=phase,
@@ -147,8 +150,9 @@ class PaperSampler(UniformScenarioSampler):
             from shiplanding_env.simulator import compile_with_world
 
             _fill_paper_compiled = compile_with_world(_fill_paper, paper_parameters)
-        template = Scenario().world_array(gear_height)[:HEADER_SIZE]
-        _fill_paper_compiled(np.ascontiguousarray(uniforms), template, worlds, states)
+        if gear_height not in self._templates:  # the default Scenario's header (vessel start, deck, gear)
+            self._templates[gear_height] = Scenario().world_array(gear_height)[:HEADER_SIZE].copy()
+        _fill_paper_compiled(np.ascontiguousarray(uniforms), self._templates[gear_height], worlds, states)
 
 
 PAPER_SAMPLE_SIZE = PaperSampler.draws

@@ -18,6 +18,7 @@ from shiplanding_env.sea import (
     _check_finite,
     pack_world,
 )
+from shiplanding_env.world import W_GEAR_HEIGHT
 
 MAX_INITIAL_TILT = 1.0
 """Largest |roll| or |pitch| a scenario may start with, in rad."""
@@ -119,6 +120,10 @@ class Scenario:
 
     def world_array(self, gear_height: float, out: np.ndarray | None = None) -> np.ndarray:
         """The packed world array the compiled simulator reads (see :mod:`shiplanding_env.world`)."""
+        if out is None:  # the deck motion already packed this world (gear height 0): reuse it
+            world = self.deck.world.copy()
+            world[W_GEAR_HEIGHT] = gear_height
+            return world
         return pack_world(self.sea, self.vessel, self.deck_model, gear_height, out)
 
     def describe(self) -> dict:

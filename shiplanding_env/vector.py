@@ -195,6 +195,8 @@ class ShipLandingVectorEnv(VectorEnv):
 
     def _observations(self, indices: np.ndarray | None = None) -> np.ndarray:
         """The observations handed out (of ``indices``, default all), through the disturbance if any."""
+        if indices is None and self.disturbance is None:
+            return self._obs.copy()
         indices = np.arange(self.num_envs) if indices is None else indices
         obs = self._obs[indices]
         if self.disturbance is not None:
@@ -225,9 +227,8 @@ class ShipLandingVectorEnv(VectorEnv):
                           _OBS_HIGH, self._obs, self._potentials, self._rewards, self._contacts, self._limit_codes,
                           self._steps, self.max_episode_steps, self._terminated, self._truncated,
                           config.reward_weights.time_penalty, self._work)
-        restarted = np.flatnonzero(restart)
-        if len(restarted):
-            self._started(restarted)
+        if restart.any():
+            self._started(np.flatnonzero(restart))
         terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
         shaping = rewards + config.reward_weights.time_penalty
@@ -252,14 +253,18 @@ class ShipLandingVectorEnv(VectorEnv):
 
     def _with_reward_terms(self, infos: dict, shaping, terminal, restart) -> dict:
         """``reward_terms`` as SyncVectorEnv batches the single env's: present for every env that stepped."""
-        stepped = ~restart
-        weights = self.config.reward_weights
-        terms = {"shaping": np.where(stepped, shaping, 0.0), "_shaping": stepped.copy(),
-                 "time": np.where(stepped, -weights.time_penalty, 0.0), "_time": stepped.copy(),
-                 "terminal": np.where(stepped, terminal, 0.0), "_terminal": stepped.copy()}
-        if stepped.any():
-            infos = {**infos, "reward_terms": terms, "_reward_terms": stepped.copy()}
-        return infos
+        time_term = -self.config.reward_weights.time_penalty
+        if not restart.any():  # every env stepped (the common case): no masking needed
+            stepped = np.ones(self.num_envs, dtype=bool)
+            terms = {"shaping": shaping, "time": np.full(self.num_envs, time_term), "terminal": terminal}
+        else:
+            stepped = ~restart
+            terms = {"shaping": np.where(stepped, shaping, 0.0), "time": np.where(stepped, time_term, 0.0),
+                     "terminal": np.where(stepped, terminal, 0.0)}
+            if not stepped.any():
+                return infos
+        terms.update({"_shaping": stepped, "_time": stepped.copy(), "_terminal": stepped.copy()})
+        return {**infos, "reward_terms": terms, "_reward_terms": stepped.copy()}
 
     def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray, terminal: np.ndarray) -> dict:
         """``termination_reason`` and touchdown ``landing`` figures for the envs that ended; adds the
