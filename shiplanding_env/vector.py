@@ -13,10 +13,11 @@ draw it, and the compiled step swaps it in when the episode restarts. A
 uniforms (the paper sampler in compiled code); any other sampler in Python, one call per
 episode. Disturbances are called per env (Python), with the same per-env generators.
 
-Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry ``reward_terms``
-(every env, every step) and what ended (``termination_reason`` and ``landing``, with
-Gymnasium's ``_key`` masks; under ``final_info`` in the ``SAME_STEP`` mode, next to
-``final_obs``), not the per-step ``time``/``applied_action`` of every env; no rendering;
+Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
+(``termination_reason`` and ``landing``, with Gymnasium's ``_key`` masks; under
+``final_info`` in the ``SAME_STEP`` mode, next to ``final_obs``), not the per-step
+``time``/``applied_action``/``reward_terms`` of every env (building them per step cost a
+fifth of the step at N = 1); no rendering;
 no ``options["scenario"]``. The states are ``env.states`` (N, 12), the times
 ``env.times`` and episode ``i``'s scenario ``env.scenario(i)``. From 64 envs on the step
 runs on all numba threads.
@@ -231,12 +232,10 @@ class ShipLandingVectorEnv(VectorEnv):
             self._started(np.flatnonzero(restart))
         terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
-        shaping = rewards + config.reward_weights.time_penalty
         terminal = np.zeros(self.num_envs)
         infos: dict = {}
         if terminated.any():
             infos = self._ending_infos(terminated, rewards, terminal)
-        infos = self._with_reward_terms(infos, shaping, terminal, restart)
         done = terminated | truncated
         obs = self._observations()
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
@@ -250,21 +249,6 @@ class ShipLandingVectorEnv(VectorEnv):
         else:
             self._autoreset = done
         return obs, rewards, terminated, truncated, infos
-
-    def _with_reward_terms(self, infos: dict, shaping, terminal, restart) -> dict:
-        """``reward_terms`` as SyncVectorEnv batches the single env's: present for every env that stepped."""
-        time_term = -self.config.reward_weights.time_penalty
-        if not restart.any():  # every env stepped (the common case): no masking needed
-            stepped = np.ones(self.num_envs, dtype=bool)
-            terms = {"shaping": shaping, "time": np.full(self.num_envs, time_term), "terminal": terminal}
-        else:
-            stepped = ~restart
-            terms = {"shaping": np.where(stepped, shaping, 0.0), "time": np.where(stepped, time_term, 0.0),
-                     "terminal": np.where(stepped, terminal, 0.0)}
-            if not stepped.any():
-                return infos
-        terms.update({"_shaping": stepped, "_time": stepped.copy(), "_terminal": stepped.copy()})
-        return {**infos, "reward_terms": terms, "_reward_terms": stepped.copy()}
 
     def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray, terminal: np.ndarray) -> dict:
         """``termination_reason`` and touchdown ``landing`` figures for the envs that ended; adds the
