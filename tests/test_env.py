@@ -345,3 +345,25 @@ def test_human_render_runs_headless(monkeypatch):
     assert env._renderer.window is not None  # a window was opened and drawn into
     assert env.render() is None
     env.close()
+
+
+def test_reward_terms_sum_to_the_reward_and_weights_change_it():
+    from shiplanding_env import RewardWeights
+
+    rewards = {}
+    for label, weights in (("v0", None), ("no_time", RewardWeights(time_penalty=0.0, water_penalty=5.0))):
+        env = make_raw_env(action_mode="attitude", reward_weights=weights)
+        env.reset(seed=3)
+        total, terms_total, info = 0.0, 0.0, {}
+        for _ in range(300):
+            _, r, terminated, _, info = env.step(np.array([-0.3, 0.4, 0.0, 0.0]))
+            t = info["reward_terms"]
+            assert r == pytest.approx(t["shaping"] + t["time"] + t["terminal"], abs=1e-12)
+            total, terms_total = total + r, terms_total + t["terminal"]
+            if terminated:
+                break
+        rewards[label] = (total, info.get("termination_reason"), terms_total)
+    assert rewards["v0"][1] == rewards["no_time"][1] is not None
+    if rewards["v0"][1] == "water":
+        assert rewards["v0"][2] == -30.0 and rewards["no_time"][2] == -5.0
+    assert rewards["v0"][0] != rewards["no_time"][0]
