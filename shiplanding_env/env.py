@@ -15,7 +15,7 @@ from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.landing import SuccessThresholds, landing_report
 from shiplanding_env.observation import PRIVILEGED
 from shiplanding_env.params import QuadrotorParams
-from shiplanding_env.reward import RewardWeights, landing_reward, reward_terms, terminal_reward
+from shiplanding_env.reward import RewardWeights, reward_terms, terminal_reward
 from shiplanding_env.samplers import ScenarioSampler, make_sampler
 from shiplanding_env.scenario import Scenario
 
@@ -38,7 +38,7 @@ MAX_YAW_RATE_COMMAND = 1.0
 ATTITUDE_GAINS = np.array([150.0, 20.0, 10.0])
 """Inner loop of the attitude mode: angle gain (1/s^2), rate gain (1/s), yaw-rate gain (1/s)."""
 
-__all__ = ["ShipLandingEnv", "OBSERVATION_NAMES", "OBSERVATION_SIZE", "ACTION_MODES", "landing_reward"]
+__all__ = ["ShipLandingEnv", "OBSERVATION_NAMES", "OBSERVATION_SIZE", "ACTION_MODES"]
 
 _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wave peak.
 
@@ -270,7 +270,7 @@ class ShipLandingEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        if seed is not None or self._noise_rng is None:
+        if self.disturbance is not None and (seed is not None or self._noise_rng is None):
             self._noise_rng = disturbance_rng(self.np_random)
         options = dict(options or {})
         scenario = options.pop("scenario", None)

@@ -155,17 +155,9 @@ class PaperSampler(UniformScenarioSampler):
         _fill_paper_compiled(np.ascontiguousarray(uniforms), self._templates[gear_height], worlds, states)
 
 
-PAPER_SAMPLE_SIZE = PaperSampler.draws
-
-
 def sample_paper_scenario(rng: np.random.Generator) -> Scenario:
     """Draw a scenario of the paper distribution (see :class:`PaperSampler`)."""
     return PaperSampler().sample(rng)
-
-
-def paper_scenario_from_uniforms(u) -> Scenario:
-    """The scenario :class:`PaperSampler` makes from its 12 U(0, 1) draws ``u``."""
-    return PaperSampler().from_uniforms(u)
 
 
 def _hover_start(rng: np.random.Generator) -> dict:

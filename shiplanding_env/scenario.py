@@ -84,11 +84,9 @@ class Scenario:
                 f"Scenario start position z must be > {deck.crest_height:.4g} m (above the deck crest), "
                 f"got {self.start.position!r}"
             )
-        peak_deck_speed = sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity))
-                              for w in self.sea.components())
-        if peak_deck_speed > 20.0:
-            raise ValueError(f"deck heave rate amplitude {peak_deck_speed:.4g} m/s exceeds 20 m/s")
         object.__setattr__(self, "deck", deck)
+        if self.peak_deck_speed > 20.0:
+            raise ValueError(f"deck heave rate amplitude {self.peak_deck_speed:.4g} m/s exceeds 20 m/s")
 
     @classmethod
     def monochromatic(cls, wave_vector=(1.0, 1.0), amplitude: float = 0.5, phase: float = 0.0,
@@ -106,6 +104,11 @@ class Scenario:
     def paper(cls) -> Scenario:
         """The paper's section-4 setting (the defaults)."""
         return cls()
+
+    @property
+    def peak_deck_speed(self) -> float:
+        """Bound on the deck heave rate, ``sum_j A_j |k_j . v - omega_j|`` (exact for one component)."""
+        return sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity)) for w in self.sea.components())
 
     @property
     def wave(self) -> MonochromaticWave:
@@ -134,8 +137,7 @@ class Scenario:
             "vessel_speed": self.vessel.speed,
             "vessel_heading_deg": math.degrees(self.vessel.heading) % 360.0,
             "encounter_period": self.deck.encounter_period,
-            "peak_deck_speed": sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity))
-                                   for w in self.sea.components()),
+            "peak_deck_speed": self.peak_deck_speed,
             "dominant_wave_speed": d.phase_speed,
             **self.deck_model.describe(),
         }

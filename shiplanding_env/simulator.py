@@ -69,7 +69,8 @@ def _compile_all(functions: dict, extra: dict | None = None) -> dict:
     return compiled
 
 
-_WORLD_FUNCTIONS = ("world_size", "set_component", "finish_header", "vessel_position", "sea_elevation",
+_WORLD_FUNCTIONS = ("world_size", "set_component", "finish_header", "vessel_position", "component_phase",
+                    "sea_elevation",
                     "deck_height", "deck_attitude", "deck_surface", "deck_motion", "_heave_rate",
                     "time_to_next_peak")
 WORLD = _compile_all({name: getattr(_world_module, name) for name in _WORLD_FUNCTIONS})

@@ -35,7 +35,7 @@ from shiplanding_env.disturbances import disturbance_rng
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.env import _OBS_HIGH, _OBS_LOW, ShipLandingEnv
 from shiplanding_env.landing import LANDING_FIELDS, landing_report
-from shiplanding_env.reward import landing_reward
+from shiplanding_env.reward import landing_reward, terminal_reward
 from shiplanding_env.samplers import UniformScenarioSampler
 from shiplanding_env.scenario import Scenario
 from shiplanding_env.world import world_size
@@ -87,6 +87,10 @@ class ShipLandingVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None
         self.sampler = self.config.scenario_sampler
+        # Terminal reward by reason code (a touchdown's comes from its landing report).
+        weights = self.config.reward_weights
+        self._end_terms = np.array([0.0 if r in (None, "touchdown") else terminal_reward(r, None, weights)
+                                    for r in _REASONS])
         self.disturbance = self.config.disturbance
 
         n = self.num_envs
@@ -186,7 +190,8 @@ class ShipLandingVectorEnv(VectorEnv):
         everyone = np.arange(n)
         if self._rngs is None or seed is not None:
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
-            self._noise_rngs = [disturbance_rng(rng) for rng in self._rngs]
+            if self.disturbance is not None:
+                self._noise_rngs = [disturbance_rng(rng) for rng in self._rngs]
             if self._uniform:
                 self._cursor[:] = _DRAWS_PER_REFILL
             self._prepare_next(everyone)
@@ -232,10 +237,9 @@ class ShipLandingVectorEnv(VectorEnv):
             self._started(np.flatnonzero(restart))
         terminated, truncated = self._terminated.copy(), self._truncated.copy()
         rewards = self._rewards.copy()
-        terminal = np.zeros(self.num_envs)
         infos: dict = {}
         if terminated.any():
-            infos = self._ending_infos(terminated, rewards, terminal)
+            infos = self._ending_infos(terminated, rewards)
         done = terminated | truncated
         obs = self._observations()
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
@@ -250,9 +254,9 @@ class ShipLandingVectorEnv(VectorEnv):
             self._autoreset = done
         return obs, rewards, terminated, truncated, infos
 
-    def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray, terminal: np.ndarray) -> dict:
-        """``termination_reason`` and touchdown ``landing`` figures for the envs that ended; adds the
-        terminal reward terms to ``rewards`` and ``terminal``."""
+    def _ending_infos(self, terminated: np.ndarray, rewards: np.ndarray) -> dict:
+        """``termination_reason`` and touchdown ``landing`` figures for the envs that ended; adds their
+        terminal reward terms to ``rewards``."""
         n = self.num_envs
         weights = self.config.reward_weights
         ended = np.flatnonzero(terminated)
@@ -261,9 +265,7 @@ class ShipLandingVectorEnv(VectorEnv):
                          np.where(contacts == sim.CONTACT_WATER, _WATER, self._limit_codes[ended]))
         reasons = np.full(n, None, dtype=object)
         reasons[ended] = _REASONS[codes]
-        penalties = np.array([0.0] + [weights.crash_penalty] * len(sim.LIMIT_REASONS) + [0.0, weights.water_penalty])
-        terminal[ended] = -penalties[codes]
-        rewards[ended] += terminal[ended]  # a touchdown's term is its landing's, added below
+        rewards[ended] += self._end_terms[codes]  # a touchdown's term is its landing's, added below
         landed = np.zeros(n, dtype=bool)
         table = {key: np.zeros(n, dtype=bool if key in ("on_pad", "success") else float) for key in LANDING_FIELDS}
         for i in ended[codes == _TOUCHDOWN]:
@@ -272,8 +274,7 @@ class ShipLandingVectorEnv(VectorEnv):
             landed[i] = True
             for key, value in landing.to_dict().items():
                 table[key][i] = value
-            terminal[i] = landing_reward(landing, weights)
-            rewards[i] += terminal[i]
+            rewards[i] += landing_reward(landing, weights)
         infos = {"termination_reason": reasons, "_termination_reason": terminated.copy()}
         if landed.any():
             for key in LANDING_FIELDS:

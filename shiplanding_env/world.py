@@ -84,13 +84,17 @@ def vessel_position(world, t):
     return world[W_VESSEL_X0] + world[W_VESSEL_VX] * t, world[W_VESSEL_Y0] + world[W_VESSEL_VY] * t
 
 
+def component_phase(world, j, x, y, t):
+    """Phase ``k_j . r - omega_j t + phi_j`` of component ``j`` at (x, y) and time t, eq. (6)."""
+    base = HEADER_SIZE + COMPONENT_SIZE * j
+    return world[base + C_KX] * x + world[base + C_KY] * y - world[base + C_OMEGA] * t + world[base + C_PHASE]
+
+
 def sea_elevation(world, x, y, t):
     """Sea surface height at (x, y) and time t: the sum of the components, eq. (6)."""
     height = 0.0
     for j in range(int(world[W_COMPONENTS])):
-        base = HEADER_SIZE + COMPONENT_SIZE * j
-        height += world[base + C_AMPLITUDE] * math.cos(
-            world[base + C_KX] * x + world[base + C_KY] * y - world[base + C_OMEGA] * t + world[base + C_PHASE])
+        height += world[HEADER_SIZE + COMPONENT_SIZE * j + C_AMPLITUDE] * math.cos(component_phase(world, j, x, y, t))
     return height
 
 
@@ -127,7 +131,7 @@ def deck_motion(world, t, out):
     for j in range(int(world[W_COMPONENTS])):
         base = HEADER_SIZE + COMPONENT_SIZE * j
         a, rate = world[base + C_AMPLITUDE], world[base + C_RATE]
-        theta = world[base + C_KX] * vx + world[base + C_KY] * vy - world[base + C_OMEGA] * t + world[base + C_PHASE]
+        theta = component_phase(world, j, vx, vy, t)
         c = math.cos(theta)
         heave += a * c
         rate_sum += -a * rate * math.sin(theta)
@@ -141,8 +145,7 @@ def _heave_rate(world, t):
     rate_sum = 0.0
     for j in range(int(world[W_COMPONENTS])):
         base = HEADER_SIZE + COMPONENT_SIZE * j
-        theta = world[base + C_KX] * vx + world[base + C_KY] * vy - world[base + C_OMEGA] * t + world[base + C_PHASE]
-        rate_sum += -world[base + C_AMPLITUDE] * world[base + C_RATE] * math.sin(theta)
+        rate_sum += -world[base + C_AMPLITUDE] * world[base + C_RATE] * math.sin(component_phase(world, j, vx, vy, t))
     return rate_sum
 
 
@@ -156,10 +159,9 @@ def time_to_next_peak(world, t):
     m = int(world[W_COMPONENTS])
     two_pi = 2.0 * math.pi
     if m == 1:
-        base = HEADER_SIZE
-        rate = world[base + C_RATE]
+        rate = world[HEADER_SIZE + C_RATE]
         vx, vy = vessel_position(world, t)
-        theta = world[base + C_KX] * vx + world[base + C_KY] * vy - world[base + C_OMEGA] * t + world[base + C_PHASE]
+        theta = component_phase(world, 0, vx, vy, t)
         sign = 1.0 if rate > 0.0 else -1.0
         return (((-sign * theta) % two_pi) + two_pi) % two_pi / abs(rate)
     fastest = 0.0

@@ -16,6 +16,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import descending_actions, step_pair
 
 import shiplanding_env  # noqa: F401  (registers ShipLanding-v0)
 from shiplanding_env import GRAVITY, QuadrotorParams, Scenario
@@ -203,13 +204,6 @@ def test_gust_acts_only_in_its_window(doc):
     assert max(speeds) > 0.9
 
 
-def _descending_actions(rng, n):
-    """Attitude commands that sink and wobble: episodes end by touchdown, water or tilt."""
-    a = rng.uniform(-1, 1, (n, 4)) * [0.25, 0.6, 0.6, 0.3]
-    a[:, 0] -= 0.12
-    return a.astype(np.float32)
-
-
 def _run_pair(sync, native, seed, steps=STEPS, action_seed=0):
     """Step both with the same actions; assert equal results; return what happened."""
     obs_s, _ = sync.reset(seed=seed)
@@ -220,13 +214,7 @@ def _run_pair(sync, native, seed, steps=STEPS, action_seed=0):
     seen = [[sync.envs[i].unwrapped.scenario] for i in range(sync.num_envs)]
     trace = [obs_s]
     for _ in range(steps):
-        actions = _descending_actions(rng, sync.num_envs)
-        o_s, r_s, te_s, tr_s, info_s = sync.step(actions)
-        o_n, r_n, te_n, tr_n, info_n = native.step(actions)
-        np.testing.assert_allclose(o_n, o_s, rtol=0, atol=1e-6)
-        np.testing.assert_allclose(r_n, r_s, rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(te_n, te_s)
-        np.testing.assert_array_equal(tr_n, tr_s)
+        o_s, _, _, _, info_s, info_n = step_pair(sync, native, descending_actions(rng, sync.num_envs))
         if "termination_reason" in info_s:
             mask = info_s["_termination_reason"]
             assert list(info_n["termination_reason"][mask]) == list(info_s["termination_reason"][mask])

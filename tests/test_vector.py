@@ -3,6 +3,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import descending_actions, step_pair
 from gymnasium.vector import AutoresetMode
 
 import shiplanding_env
@@ -19,13 +20,6 @@ def _pair(n, autoreset, **kwargs):
     return sync, native
 
 
-def _descending_actions(rng, n):
-    """Attitude commands that sink and wobble: episodes end by touchdown, water or tilt."""
-    a = rng.uniform(-1, 1, (n, 4)) * [0.25, 0.6, 0.6, 0.3]
-    a[:, 0] -= 0.12
-    return a.astype(np.float32)
-
-
 @pytest.mark.parametrize("autoreset", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 @pytest.mark.parametrize("n", [5, PARALLEL_THRESHOLD])  # the serial and the threaded kernels
 def test_matches_n_single_envs_step_for_step(n, autoreset):
@@ -38,13 +32,7 @@ def test_matches_n_single_envs_step_for_step(n, autoreset):
     rng = np.random.default_rng(0)
     touchdowns = endings = 0
     for _ in range(400):
-        actions = _descending_actions(rng, n)
-        o_s, r_s, te_s, tr_s, info_s = sync.step(actions)
-        o_n, r_n, te_n, tr_n, info_n = native.step(actions)
-        np.testing.assert_allclose(o_n, o_s, rtol=0, atol=1e-6)
-        np.testing.assert_allclose(r_n, r_s, rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(te_n, te_s)
-        np.testing.assert_array_equal(tr_n, tr_s)
+        _, _, te_s, _, info_s, info_n = step_pair(sync, native, descending_actions(rng, n))
         endings += int(te_s.sum())
         if autoreset == AutoresetMode.SAME_STEP and "final_obs" in info_s:
             mask = info_s["_final_obs"]
@@ -135,7 +123,7 @@ def test_sb3_adapter_matches_dummy_vec_env():
     rng = np.random.default_rng(2)
     dones_seen = 0
     for _ in range(300):
-        actions = _descending_actions(rng, n)
+        actions = descending_actions(rng, n)
         o_n, r_n, d_n, i_n = native.step(actions)
         o_d, r_d, d_d, i_d = dummy.step(actions)
         np.testing.assert_allclose(o_n, o_d, atol=1e-6)
@@ -158,12 +146,7 @@ def test_registered_python_samplers_match_single_envs(sampler):
     rng = np.random.default_rng(1)
     restarts = 0
     for _ in range(150):
-        actions = _descending_actions(rng, 6)
-        o_s, r_s, te_s, tr_s, _ = sync.step(actions)
-        o_n, r_n, te_n, tr_n, _ = native.step(actions)
-        np.testing.assert_allclose(o_n, o_s, rtol=0, atol=1e-6)
-        np.testing.assert_allclose(r_n, r_s, rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(te_n, te_s)
+        _, _, te_s, *_ = step_pair(sync, native, descending_actions(rng, 6))
         restarts += int(te_s.sum())
     assert restarts >= 6
     for i in range(6):
