@@ -320,7 +320,8 @@ class ShipLandingEnv(gym.Env):
                 ) from None
         if action.shape != (4,):
             raise ValueError(f"action must have shape (4,) [f_t, tau_x, tau_y, tau_z], got shape {action.shape}")
-        action = self.physical_action(action)
+        if self.normalize_actions:
+            action = self.action_offset + self.action_scale * action
         if self.disturbance is not None:
             action = self.disturbance.action(0, action)
             self._wrench[:] = 0.0
@@ -345,16 +346,18 @@ class ShipLandingEnv(gym.Env):
             reason = "water"
         elif limit != sim.LIMIT_NONE:
             reason = sim.LIMIT_REASONS[limit]
-        terminal = terminal_reward(reason, landing, weights)
-        reward += terminal
-        info["reward_terms"] = reward_terms(shaping, weights, terminal)
         terminated = reason is not None
+        terminal = 0.0
         if terminated:
+            terminal = terminal_reward(reason, landing, weights)
+            reward += terminal
             info["termination_reason"] = reason
+        info["reward_terms"] = reward_terms(shaping, weights, terminal)
         self._done = terminated
         if self.render_mode == "human":
             self.render()
-        return self._observation(), float(reward), terminated, False, info
+        obs = self._obs.copy() if self.disturbance is None else self._observation()
+        return obs, float(reward), terminated, False, info
 
     def render(self):
         if self.render_mode is None:

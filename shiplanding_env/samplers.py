@@ -67,16 +67,18 @@ class UniformScenarioSampler(ScenarioSampler):
     def sample(self, rng: np.random.Generator) -> Scenario:
         return self.from_uniforms(rng.random(self.draws).tolist())
 
-    def fill(self, uniforms: np.ndarray, worlds: np.ndarray, states: np.ndarray, gear_height: float) -> None:
-        """World arrays and initial states of the scenarios made from each row of ``uniforms``.
+    def fill(self, uniforms: np.ndarray, worlds: np.ndarray, states: np.ndarray, gear_height: float,
+             indices: np.ndarray) -> None:
+        """For each row ``i`` of ``indices``: the world array ``worlds[i]`` and initial state ``states[i]``
+        of the scenario made from ``uniforms[i]``, in place.
 
         The default builds each :class:`Scenario` in Python; a sampler with compiled formulas
         overrides it (the results must be the same).
         """
-        for row, world, state in zip(uniforms, worlds, states):
-            scenario = self.from_uniforms(row.tolist())
-            scenario.world_array(gear_height, world)
-            state[:] = scenario.initial_state()
+        for i in indices:
+            scenario = self.from_uniforms(uniforms[i].tolist())
+            scenario.world_array(gear_height, worlds[i])
+            states[i] = scenario.initial_state()
 
 
 def paper_parameters(u):
@@ -97,9 +99,9 @@ def paper_parameters(u):
             (math.pi / 6) * (2.0 * u[11] - 1.0))
 
 
-def _fill_paper(uniforms, template, worlds, states):
+def _fill_paper(uniforms, template, worlds, states, indices):
     """Compiled :meth:`PaperSampler.fill`: the default Scenario's world (``template``) with the drawn fields."""
-    for i in range(uniforms.shape[0]):
+    for i in indices:
         kx, ky, amplitude, phase, vvx, vvy, x, y, z, roll, pitch, yaw = paper_parameters(uniforms[i])
         world, state = worlds[i], states[i]
         world[:] = 0.0
@@ -144,7 +146,7 @@ class PaperSampler(UniformScenarioSampler):
                                       vessel_velocity=(vvx, vvy), quad_position=(x, y, z),
                                       quad_attitude=(roll, pitch, yaw))
 
-    def fill(self, uniforms, worlds, states, gear_height) -> None:
+    def fill(self, uniforms, worlds, states, gear_height, indices) -> None:
         global _fill_paper_compiled
         if _fill_paper_compiled is None:
             from shiplanding_env.simulator import compile_with_world
@@ -152,7 +154,7 @@ class PaperSampler(UniformScenarioSampler):
             _fill_paper_compiled = compile_with_world(_fill_paper, paper_parameters)
         if gear_height not in self._templates:  # the default Scenario's header (vessel start, deck, gear)
             self._templates[gear_height] = Scenario().world_array(gear_height)[:HEADER_SIZE].copy()
-        _fill_paper_compiled(np.ascontiguousarray(uniforms), self._templates[gear_height], worlds, states)
+        _fill_paper_compiled(uniforms, self._templates[gear_height], worlds, states, indices)
 
 
 def sample_paper_scenario(rng: np.random.Generator) -> Scenario:

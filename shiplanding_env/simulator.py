@@ -225,6 +225,8 @@ def advance(x, t, action, wrench, applied, c, model, world, work):
         if not math.isfinite(action[i]):
             return INVALID_ACTION, t
     substeps, h, mode = int(model[M_SUBSTEPS]), model[M_STEP], int(model[M_MODE])
+    # The wrench as a tuple of values: held in registers, not reloaded from memory the RK4 stages write to.
+    w = (wrench[0], wrench[1], wrench[2], wrench[3], wrench[4], wrench[5])
     x_next, tmp, x_try = work[0:12], work[12:24], work[24:36]
     u, request, mean, ws = work[36:40], work[40:44], work[44:48], work[48:52]
     mean[:] = 0.0
@@ -237,11 +239,11 @@ def advance(x, t, action, wrench, applied, c, model, world, work):
             saturate_input(request, model, u, ws)
         for i in range(4):
             mean[i] += u[i]
-        _rk4(x, u, c, wrench, h, x_next, tmp)
+        _rk4(x, u, c, w, h, x_next, tmp)
         gap, surface = contact_gap(x_next, t0 + h, world)
         if gap <= 0.0:
-            tau = _locate_contact(x, t0, u, c, wrench, h, world, gap, x_try, tmp)
-            _rk4(x, u, c, wrench, tau, x_next, tmp)
+            tau = _locate_contact(x, t0, u, c, w, h, world, gap, x_try, tmp)
+            _rk4(x, u, c, w, tau, x_next, tmp)
             _, surface = exact_contact_gap(x_next, t0 + tau, world)
             x[:] = x_next
             for i in range(4):
@@ -254,7 +256,7 @@ def advance(x, t, action, wrench, applied, c, model, world, work):
 
 
 @numba.njit(**_JIT)
-def _locate_contact(x, t0, u, c, wrench, h, world, gap_end, x_try, tmp):
+def _locate_contact(x, t0, u, c, w, h, world, gap_end, x_try, tmp):
     """Smallest ``tau`` in (0, h] with zero gear gap (Illinois regula falsi on an RK4 step)."""
     a, b = 0.0, h
     ga, _ = exact_contact_gap(x, t0, world)
@@ -266,7 +268,7 @@ def _locate_contact(x, t0, u, c, wrench, h, world, gap_end, x_try, tmp):
         tau = b - gb * (b - a) / (gb - ga)
         if not (a < tau < b):
             tau = 0.5 * (a + b)
-        _rk4(x, u, c, wrench, tau, x_try, tmp)
+        _rk4(x, u, c, w, tau, x_try, tmp)
         g, _ = exact_contact_gap(x_try, t0 + tau, world)
         if g > 0.0:
             a, ga = tau, g
@@ -333,11 +335,19 @@ def observe(x, t, world, model, low, high, obs, work):
 
 
 @numba.njit(**_JIT)
-def _restart_env(i, next_worlds, next_states, worlds, states, times, model, low, high, obs, potentials, steps,
-                 work):
-    """Start env ``i``'s next episode from its prepared world and initial state (``next_*[i]``)."""
-    worlds[i, :] = next_worlds[i]
-    states[i, :] = next_states[i]
+def _restart_env(i, queue, worlds, states, times, model, low, high, obs, potentials, steps, work):
+    """Start env ``i``'s next episode: the next prepared world and initial state of its queue.
+
+    ``queue = (worlds (N, K, W), states (N, K, 12), tags (N, K, T), cursors (N,), running tags (N, T))``:
+    row ``cursors[i]`` of env ``i``'s queue is taken (the caller refills a queue before it runs out)
+    and its tags (a uniform sampler's draws) are kept in the running tags to rebuild the Scenario.
+    """
+    queue_worlds, queue_states, queue_tags, cursors, tags = queue
+    row = cursors[i]
+    worlds[i, :] = queue_worlds[i, row]
+    states[i, :] = queue_states[i, row]
+    tags[i, :] = queue_tags[i, row]
+    cursors[i] = row + 1
     steps[i] = 0
     times[i] = 0.0
     _, potentials[i] = observe(states[i], 0.0, worlds[i], model, low, high, obs[i], work[i])
@@ -356,15 +366,13 @@ def _serial_and_parallel(func):
     return numba.njit(parallel=True, **_JIT)(func), numba.njit(**_JIT)(serial)
 
 
-def _batch_reset(indices, next_worlds, next_states, worlds, states, times, model, low, high, obs, potentials,
-                 steps, work):
+def _batch_reset(indices, queue, worlds, states, times, model, low, high, obs, potentials, steps, work):
     """Restart every env of ``indices`` (see ``_restart_env``)."""
     for j in numba.prange(indices.shape[0]):
-        _restart_env(indices[j], next_worlds, next_states, worlds, states, times, model, low, high, obs,
-                     potentials, steps, work)
+        _restart_env(indices[j], queue, worlds, states, times, model, low, high, obs, potentials, steps, work)
 
 
-def _batch_step(restart, next_worlds, next_states, worlds, states, times, actions, wrenches, applied, c, model,
+def _batch_step(restart, queue, worlds, states, times, actions, wrenches, applied, c, model,
                 low, high, obs, potentials, rewards, contacts, limit_codes, steps, max_steps, terminated, truncated,
                 time_penalty, work):
     """One vector step: each env restarts (a next-step autoreset) or is advanced and observed.
@@ -373,8 +381,7 @@ def _batch_step(restart, next_worlds, next_states, worlds, states, times, action
     """
     for i in numba.prange(states.shape[0]):
         if restart[i]:
-            _restart_env(i, next_worlds, next_states, worlds, states, times, model, low, high, obs, potentials,
-                         steps, work)
+            _restart_env(i, queue, worlds, states, times, model, low, high, obs, potentials, steps, work)
             contact, limit, reward = CONTACT_NONE, LIMIT_NONE, 0.0
         else:
             contact, t = advance(states[i], times[i], actions[i], wrenches[i], applied[i], c, model, worlds[i],

@@ -42,7 +42,7 @@ from shiplanding_env.world import world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
-_DRAWS_PER_REFILL = 64  # scenarios' worth of uniforms drawn from a sub-env's generator at once
+_QUEUE_BLOCK = 64  # scenarios a compiled uniform sampler prepares per sub-env at once (one block of draws)
 # An ended env's reason code: its limit code (1-4), or one of these two for a contact.
 _TOUCHDOWN, _WATER = len(sim.LIMIT_REASONS) + 1, len(sim.LIMIT_REASONS) + 2
 _REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)] + ["touchdown", "water"],
@@ -98,10 +98,6 @@ class ShipLandingVectorEnv(VectorEnv):
         self.states = np.zeros((n, STATE_SIZE))
         self.times = np.zeros(n)
         self._worlds = np.zeros((n, size))
-        self._next_worlds = np.zeros((n, size))  # each env's next episode, prepared ahead
-        self._next_states = np.zeros((n, STATE_SIZE))
-        self._scenarios: list = [None] * n  # running episodes' scenarios (uniform samplers: their draws)
-        self._next_scenarios: list = [None] * n
         self._obs = np.zeros((n, self.config.observation_spec.size), dtype=np.float32)
         self._potentials = np.zeros(n)
         self._rewards = np.zeros(n)
@@ -114,13 +110,18 @@ class ShipLandingVectorEnv(VectorEnv):
         self._terminated = np.zeros(n, dtype=bool)
         self._truncated = np.zeros(n, dtype=bool)
         self._autoreset = np.zeros(n, dtype=bool)
+        # Each env's next episodes, prepared ahead from its own generator in the order it would draw them:
+        # a uniform sampler with its own (compiled) fill in blocks of _QUEUE_BLOCK scenarios, any other
+        # one scenario at a time; the tags of a uniform sampler's episode are its draws. The compiled
+        # restart takes the next row of the queue, so a restart costs no Python.
         self._uniform = isinstance(self.sampler, UniformScenarioSampler)
-        if self._uniform:
-            draws = self.sampler.draws
-            self._draws = np.zeros((n, _DRAWS_PER_REFILL, draws))  # the next scenarios' uniforms
-            self._cursor = np.full(n, _DRAWS_PER_REFILL, dtype=np.int64)  # next unused row of _draws
-            self._uniforms = np.zeros((n, draws))  # draws behind each running episode
-            self._next_uniforms = np.zeros((n, draws))
+        own_fill = self._uniform and type(self.sampler).fill is not UniformScenarioSampler.fill
+        k = _QUEUE_BLOCK if own_fill else 1
+        tags = self.sampler.draws if self._uniform else 0
+        self._queue = (np.zeros((n, k, size)), np.zeros((n, k, STATE_SIZE)), np.zeros((n, k, tags)),
+                       np.full(n, k, dtype=np.int64), np.zeros((n, tags)))
+        self._scenarios: list = [None] * n  # running episodes' scenarios (samplers that are not uniform)
+        self._next_scenarios: list = [None] * n
         parallel = n >= PARALLEL_THRESHOLD
         self._step_kernel = sim.batch_step if parallel else sim.batch_step_serial
         self._reset_kernel = sim.batch_reset if parallel else sim.batch_reset_serial
@@ -131,48 +132,44 @@ class ShipLandingVectorEnv(VectorEnv):
     def scenario(self, index: int) -> Scenario:
         """The Scenario sub-env ``index`` is running (built on demand for a uniform sampler)."""
         if self._uniform:
-            return self.sampler.from_uniforms(self._uniforms[index].tolist())
+            return self.sampler.from_uniforms(self._queue[4][index].tolist())
         return self._scenarios[index]
 
-    def _prepare_next(self, indices: np.ndarray) -> None:
-        """Draw and pack the next scenario of each env of ``indices`` from that env's generator."""
+    def _refill(self, indices: np.ndarray) -> None:
+        """Prepare the next episodes of each env of ``indices`` (whose queue is used up) from its generator."""
+        queue_worlds, queue_states, queue_tags, cursors, _ = self._queue
         gear = self.config.quadrotor.gear_height
-        if self._uniform:
-            for i in indices[self._cursor[indices] >= _DRAWS_PER_REFILL]:
-                self._rngs[i].random(out=self._draws[i])  # the stream of rng.random(draws) per scenario
-                self._cursor[i] = 0
-            rows = self._draws[indices, self._cursor[indices]]
-            self._cursor[indices] += 1
-            self._next_uniforms[indices] = rows
-            worlds, states = self._next_worlds[indices], self._next_states[indices]
-            self.sampler.fill(rows, worlds, states, gear)
-            self._next_worlds[indices], self._next_states[indices] = worlds, states
-            return
+        rows = np.arange(queue_tags.shape[1])
         for i in indices:
-            scenario = self.sampler.sample(self._rngs[i])
-            if len(scenario.sea.components()) > self.sampler.max_components:
-                raise ValueError(f"sampler {self.sampler!r} drew a sea of {len(scenario.sea.components())} "
-                                 f"components, more than its max_components={self.sampler.max_components}")
-            scenario.world_array(gear, self._next_worlds[i])
-            self._next_states[i] = scenario.initial_state()
-            self._next_scenarios[i] = scenario
+            if self._uniform:  # rng.random(out=(K, draws)) is the stream of K calls of rng.random(draws)
+                self._rngs[i].random(out=queue_tags[i])
+                self.sampler.fill(queue_tags[i], queue_worlds[i], queue_states[i], gear, rows)
+            else:
+                scenario = self.sampler.sample(self._rngs[i])
+                if len(scenario.sea.components()) > self.sampler.max_components:
+                    raise ValueError(f"sampler {self.sampler!r} drew a sea of {len(scenario.sea.components())} "
+                                     f"components, more than its max_components={self.sampler.max_components}")
+                scenario.world_array(gear, queue_worlds[i, 0])
+                queue_states[i, 0] = scenario.initial_state()
+                self._next_scenarios[i] = scenario
+            cursors[i] = 0
 
     def _started(self, indices: np.ndarray) -> None:
-        """Bookkeeping after the envs of ``indices`` started their prepared episodes: prepare the next ones."""
-        if self._uniform:
-            self._uniforms[indices] = self._next_uniforms[indices]
-        else:
+        """Bookkeeping after the envs of ``indices`` started their next episodes; refill used-up queues."""
+        if not self._uniform:
             for i in indices:
                 self._scenarios[i] = self._next_scenarios[i]
         if self.disturbance is not None:
             for i in indices:
                 self.disturbance.reset(int(i), self._noise_rngs[i], self.scenario(int(i)))
-        self._prepare_next(indices)
+        cursors = self._queue[3]
+        used_up = indices[cursors[indices] >= self._queue[0].shape[1]]
+        if len(used_up):
+            self._refill(used_up)
 
     def _reset_envs(self, indices: np.ndarray) -> None:
-        self._reset_kernel(indices, self._next_worlds, self._next_states, self._worlds, self.states, self.times,
-                           self.config.model, _OBS_LOW, _OBS_HIGH, self._obs, self._potentials, self._steps,
-                           self._work)
+        self._reset_kernel(indices, self._queue, self._worlds, self.states, self.times, self.config.model,
+                           _OBS_LOW, _OBS_HIGH, self._obs, self._potentials, self._steps, self._work)
         self._started(indices)
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
@@ -192,9 +189,7 @@ class ShipLandingVectorEnv(VectorEnv):
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
             if self.disturbance is not None:
                 self._noise_rngs = [disturbance_rng(rng) for rng in self._rngs]
-            if self._uniform:
-                self._cursor[:] = _DRAWS_PER_REFILL
-            self._prepare_next(everyone)
+            self._refill(everyone)
         self._reset_envs(everyone)
         self._autoreset[:] = False
         return self._observations(), {}
@@ -228,7 +223,7 @@ class ShipLandingVectorEnv(VectorEnv):
             for i in np.flatnonzero(~restart):
                 actions[i] = self.disturbance.action(int(i), actions[i])
                 self.disturbance.wrench(int(i), self.times[i], self.states[i], self._wrenches[i])
-        self._step_kernel(restart, self._next_worlds, self._next_states, self._worlds, self.states, self.times,
+        self._step_kernel(restart, self._queue, self._worlds, self.states, self.times,
                           actions, self._wrenches, self._applied, config.constants, config.model, _OBS_LOW,
                           _OBS_HIGH, self._obs, self._potentials, self._rewards, self._contacts, self._limit_codes,
                           self._steps, self.max_episode_steps, self._terminated, self._truncated,
@@ -266,17 +261,18 @@ class ShipLandingVectorEnv(VectorEnv):
         reasons = np.full(n, None, dtype=object)
         reasons[ended] = _REASONS[codes]
         rewards[ended] += self._end_terms[codes]  # a touchdown's term is its landing's, added below
-        landed = np.zeros(n, dtype=bool)
-        table = {key: np.zeros(n, dtype=bool if key in ("on_pad", "success") else float) for key in LANDING_FIELDS}
-        for i in ended[codes == _TOUCHDOWN]:
-            landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)), self.config.quadrotor,
-                                     self.config.thresholds)
-            landed[i] = True
-            for key, value in landing.to_dict().items():
-                table[key][i] = value
-            rewards[i] += landing_reward(landing, weights)
         infos = {"termination_reason": reasons, "_termination_reason": terminated.copy()}
-        if landed.any():
+        touchdowns = ended[codes == _TOUCHDOWN]
+        if len(touchdowns):
+            landed = np.zeros(n, dtype=bool)
+            landed[touchdowns] = True
+            table = {key: np.zeros(n, dtype=bool if key in ("on_pad", "success") else float) for key in LANDING_FIELDS}
+            for i in touchdowns:
+                landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)),
+                                         self.config.quadrotor, self.config.thresholds)
+                for key, value in landing.to_dict().items():
+                    table[key][i] = value
+                rewards[i] += landing_reward(landing, weights)
             for key in LANDING_FIELDS:
                 table[f"_{key}"] = landed.copy()
             infos["landing"] = table
