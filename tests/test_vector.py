@@ -71,7 +71,7 @@ def test_compiled_scenario_sampling_equals_the_python_sampler():
     sampler = PaperSampler()
     u = rng.random((50, 12))
     worlds, states = np.zeros((50, world_size(1))), np.zeros((50, 12))
-    sampler.fill(u, worlds, states, gear)  # compiled
+    sampler.fill(u, worlds, states, gear, np.arange(50))  # compiled
     for row, world, state in zip(u, worlds, states):
         scenario = sampler.from_uniforms(row.tolist())
         np.testing.assert_allclose(world, scenario.world_array(gear), rtol=1e-14, atol=1e-14)
