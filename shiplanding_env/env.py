@@ -241,6 +241,9 @@ class ShipLandingEnv(gym.Env):
             self.action_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
         self.observation_space = self.observation_spec.space()
 
+        # Terminal reward of each way to end but touchdown (whose term comes from its landing report).
+        self._end_terms = {r: terminal_reward(r, None, self.reward_weights)
+                           for r in ("water", *sim.LIMIT_REASONS.values())}
         self.constants = self.quadrotor.dynamics_constants()
         mode = sim.MODE_ATTITUDE if action_mode == "attitude" else sim.MODE_TORQUES
         self.model = sim.model_array(self.quadrotor, self.control_period, self.substeps, mode, ATTITUDE_GAINS,
@@ -349,7 +352,7 @@ class ShipLandingEnv(gym.Env):
         terminated = reason is not None
         terminal = 0.0
         if terminated:
-            terminal = terminal_reward(reason, landing, weights)
+            terminal = self._end_terms[reason] if landing is None else terminal_reward(reason, landing, weights)
             reward += terminal
             info["termination_reason"] = reason
         info["reward_terms"] = reward_terms(shaping, weights, terminal)
