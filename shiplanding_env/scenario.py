@@ -18,7 +18,7 @@ from shiplanding_env.sea import (
     _check_finite,
     pack_world,
 )
-from shiplanding_env.world import W_GEAR_HEIGHT
+from shiplanding_env.world import W_GEAR_HEIGHT, peak_heave_rate
 
 MAX_INITIAL_TILT = 1.0
 """Largest |roll| or |pitch| a scenario may start with, in rad."""
@@ -108,7 +108,7 @@ class Scenario:
     @property
     def peak_deck_speed(self) -> float:
         """Bound on the deck heave rate, ``sum_j A_j |k_j . v - omega_j|`` (exact for one component)."""
-        return sum(w.amplitude * abs(w.encounter_rate(self.vessel.velocity)) for w in self.sea.components())
+        return float(peak_heave_rate(self.deck.world))
 
     @property
     def wave(self) -> MonochromaticWave:

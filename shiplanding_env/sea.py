@@ -229,13 +229,16 @@ class PointFloatDeck:
 
 def pack_world(sea: Sea, vessel: Vessel, deck: PointFloatDeck, gear_height: float,
                out: np.ndarray | None = None) -> np.ndarray:
-    """The world array (layout in :mod:`shiplanding_env.world`) of ``sea``, ``vessel`` and ``deck``."""
+    """The world array (layout in :mod:`shiplanding_env.world`) of ``sea``, ``vessel`` and ``deck``.
+
+    Filled as a Python list (the world functions are plain scalar code) and converted once: a
+    list takes element writes several times faster than an array, and resets pack a world each.
+    """
     waves = sea.components()
     size = W.world_size(len(waves))
-    world = np.zeros(size) if out is None else out
-    if world.shape[0] < size:
-        raise ValueError(f"world array of {world.shape[0]} floats cannot hold {len(waves)} components ({size})")
-    world[:] = 0.0
+    if out is not None and out.shape[0] < size:
+        raise ValueError(f"world array of {out.shape[0]} floats cannot hold {len(waves)} components ({size})")
+    world = [0.0] * size
     world[W.W_SEA_KIND] = W.SEA_SUM_OF_COMPONENTS
     world[W.W_COMPONENTS] = len(waves)
     world[W.W_DECK_KIND] = deck.kind
@@ -248,7 +251,11 @@ def pack_world(sea: Sea, vessel: Vessel, deck: PointFloatDeck, gear_height: floa
     for j, wave in enumerate(waves):
         W.set_component(world, j, wave.wave_vector[0], wave.wave_vector[1], wave.amplitude, wave.phase)
     W.finish_header(world)
-    return world
+    if out is None:
+        return np.array(world, dtype=np.float64)
+    out[:] = 0.0
+    out[:size] = world
+    return out
 
 
 class DeckMotion:

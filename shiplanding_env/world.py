@@ -79,6 +79,15 @@ def finish_header(world):
     world[W_PERIOD] = period
 
 
+def peak_heave_rate(world):
+    """Bound on the point-float deck's heave rate, ``sum_j a_j |rate_j|`` (exact for one component)."""
+    bound = 0.0
+    for j in range(int(world[W_COMPONENTS])):
+        base = HEADER_SIZE + COMPONENT_SIZE * j
+        bound += world[base + C_AMPLITUDE] * abs(world[base + C_RATE])
+    return bound
+
+
 def vessel_position(world, t):
     """Vessel (x, y) at time t, eq. (11)."""
     return world[W_VESSEL_X0] + world[W_VESSEL_VX] * t, world[W_VESSEL_Y0] + world[W_VESSEL_VY] * t
