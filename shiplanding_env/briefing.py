@@ -6,30 +6,48 @@ from dataclasses import dataclass
 
 from shiplanding_env.params import QuadrotorParams
 from shiplanding_env.scenario import Scenario
+from shiplanding_env.sensors import SensorModel
 
 
 @dataclass(frozen=True)
 class Briefing:
     """Handed to ``controller.reset`` by the env (``env.unwrapped.briefing()``).
 
-    Always: the pad and deck geometry, the nominal quadrotor parameters, the reference
-    altitude and the control period. ``scenario`` is the whole true scenario (sea, vessel
-    motion, start) only in the privileged mode of ShipLanding-v0, where the paper assumes a
+    Always: the pad and deck geometry, the nominal quadrotor parameters and the control period;
+    the reference altitude except in the sensor mode (``None`` there). ``scenario`` is the whole true
+    scenario (sea, vessel motion, start) only in the privileged mode of ShipLanding-v0, where the paper assumes a
     known sea; a sensor-only mode hands ``None`` and the controller must estimate the rest.
     ``action_mode`` and ``normalize_actions`` are the env's action space and ``observation`` its
     observation mode (``None``: not told, as for a briefing built from a bare scenario), so that a
     controller made for another space refuses at reset instead of flying the wrong units.
+    ``sensors`` is the sensor model of the ``"sensors"`` observation (its noise levels and the deck
+    broadcast's latency are datasheet facts a controller may use).
     """
 
     pad_radius: float
     deck_radius: float
     quadrotor: QuadrotorParams
-    reference_altitude: float
+    reference_altitude: float | None
     control_period: float
     scenario: Scenario | None = None
     action_mode: str | None = None
     normalize_actions: bool | None = None
     observation: str | None = None
+    sensors: SensorModel | None = None
+
+    @classmethod
+    def public(cls, scenario: Scenario, quadrotor: QuadrotorParams | None = None, control_period: float = 0.1,
+               action_mode: str | None = None, normalize_actions: bool | None = None,
+               sensors: SensorModel | None = None) -> Briefing:
+        """The sensor mode's briefing: the pad and deck geometry, the nominal quadrotor and the sensors; not the
+        sea, the vessel's motion, the start or the reference altitude (a sampler may derive that from the
+        episode's crest, an oracle): ``reference_altitude`` is ``None`` and the controller picks its own."""
+        if not isinstance(scenario, Scenario):
+            raise ValueError(f"Briefing.public needs a shiplanding_env.Scenario, got {type(scenario).__name__}")
+        return cls(pad_radius=scenario.vessel.pad_radius, deck_radius=scenario.vessel.deck_radius,
+                   quadrotor=quadrotor or QuadrotorParams(), reference_altitude=None,
+                   control_period=float(control_period), scenario=None, action_mode=action_mode,
+                   normalize_actions=normalize_actions, observation="sensors", sensors=sensors or SensorModel())
 
     @classmethod
     def privileged(cls, scenario: Scenario, quadrotor: QuadrotorParams | None = None,

@@ -8,7 +8,10 @@ same per-env generator, so a seeded episode is the same in both:
 * ``reset(index, rng, scenario)`` at the start of every episode of env ``index``;
 * ``action(index, action)`` on the physical action (after any normalisation), returning it;
 * ``wrench(index, time, state, out)`` before the period is integrated (``out`` starts at zero);
-* ``observation(index, obs)`` on the observation handed out (float32), returning it.
+* ``observation(index, obs)`` on the observation handed out (float32), returning it;
+* ``airframe(index)`` after ``reset``: the episode's airframe as relative deviations from the nominal
+  quadrotor (mass, inertia, thrust and yaw-torque coefficients) and the rotors' time constant, or
+  ``None`` (nominal). The simulator flies that airframe; controllers are still told the nominal one.
 
 ``rng`` is a generator of its own, spawned from the env's seed (``seed_sequence.spawn``), so
 drawing disturbances never shifts the scenario stream. ShipLanding-v0 has none.
@@ -37,6 +40,9 @@ class Disturbance:
 
     def observation(self, index: int, obs: np.ndarray) -> np.ndarray:
         return obs
+
+    def airframe(self, index: int) -> tuple[float, float, float, float, float] | None:
+        return None
 
 
 class ConstantWind(Disturbance):
@@ -99,6 +105,73 @@ class Disturbances(Disturbance):
             obs = p.observation(index, obs)
         return obs
 
+    def airframe(self, index):
+        """The one part's airframe that is not nominal (two parts that both change it are refused at reset)."""
+        found = [a for a in (p.airframe(index) for p in self.parts) if a is not None]
+        if len(found) > 1:
+            raise ValueError("Disturbances: more than one part sets the airframe; combine them into one "
+                             "AirframeMismatch")
+        return found[0] if found else None
+
+
+AIRFRAME_DEVIATIONS = ("mass", "inertia", "thrust", "torque")
+"""The relative deviations an :class:`AirframeMismatch` draws, in the order of the world's airframe slots."""
+
+
+class AirframeMismatch(Disturbance):
+    """The quadrotor that flies is not the one the controller knows: drawn per episode.
+
+    Each relative deviation is drawn uniformly in ``[-r, r]`` (``mass=0.15``: the true mass is 0.85 to 1.15
+    times the nominal one); ``inertia`` scales all three principal moments together, ``thrust`` the rotor
+    thrust factor ``b`` (so the collective thrust and the roll/pitch torques), ``torque`` the rotor drag
+    factor ``d`` (the yaw torque). ``rotor_time_constant = (lo, hi)`` draws the rotors' first-order time
+    constant uniformly in s (the nominal model has instant rotors). The rotor mixing still uses the nominal
+    coefficients, as a flight controller's mixer does.
+    """
+
+    def __init__(self, mass: float = 0.15, inertia: float = 0.15, thrust: float = 0.05, torque: float = 0.05,
+                 rotor_time_constant: tuple[float, float] = (0.0, 0.04)) -> None:
+        self.ranges = {}
+        for name, value in zip(AIRFRAME_DEVIATIONS, (mass, inertia, thrust, torque)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 0.5:
+                raise ValueError(f"AirframeMismatch.{name} must be a relative range in [0, 0.5], got {value!r}")
+            self.ranges[name] = float(value)
+        try:
+            lo, hi = (float(v) for v in rotor_time_constant)
+        except (TypeError, ValueError):
+            raise ValueError("AirframeMismatch.rotor_time_constant must be (low, high) in s, got "
+                             f"{rotor_time_constant!r}") from None
+        if not 0.0 <= lo <= hi <= 0.2:
+            raise ValueError(f"AirframeMismatch.rotor_time_constant must satisfy 0 <= low <= high <= 0.2 s, got "
+                             f"{rotor_time_constant!r}")
+        self.rotor_time_constant = (lo, hi)
+        self._drawn: dict[int, tuple[float, ...]] = {}
+
+    def __repr__(self) -> str:
+        ranges = ", ".join(f"{k}={v}" for k, v in self.ranges.items())
+        return f"AirframeMismatch({ranges}, rotor_time_constant={self.rotor_time_constant})"
+
+    def reset(self, index, rng, scenario) -> None:
+        draws = rng.random(len(AIRFRAME_DEVIATIONS) + 1)
+        deviations = [r * (2.0 * u - 1.0) for r, u in zip(self.ranges.values(), draws)]
+        lo, hi = self.rotor_time_constant
+        self._drawn[index] = (*deviations, lo + (hi - lo) * float(draws[-1]))
+
+    def airframe(self, index):
+        return self._drawn[index]
+
+
+def airframe_deviations(disturbance: Disturbance, index: int) -> np.ndarray:
+    """The world's airframe slots for env ``index`` (zeros: nominal), checked to describe a real quadrotor."""
+    drawn = disturbance.airframe(index)
+    if drawn is None:
+        return np.zeros(5)
+    values = np.asarray(drawn, dtype=np.float64)
+    if values.shape != (5,) or not np.isfinite(values).all() or (values[:4] <= -1.0).any() or values[4] < 0:
+        raise ValueError(f"{disturbance!r}.airframe() must give 4 relative deviations > -1 and a rotor time "
+                         f"constant >= 0 s, got {drawn!r}")
+    return values
+
 
 def disturbance_rng(env_rng: np.random.Generator) -> np.random.Generator:
     """The disturbances' generator of an env whose scenario generator is ``env_rng`` (spawned from its seed)."""
@@ -106,4 +179,5 @@ def disturbance_rng(env_rng: np.random.Generator) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(child))
 
 
-__all__ = ["ConstantWind", "Disturbance", "Disturbances", "ObservationNoise", "WRENCH_SIZE", "disturbance_rng"]
+__all__ = ["AIRFRAME_DEVIATIONS", "AirframeMismatch", "ConstantWind", "Disturbance", "Disturbances",
+           "ObservationNoise", "WRENCH_SIZE", "airframe_deviations", "disturbance_rng"]

@@ -10,7 +10,7 @@ import numpy as np
 
 from shiplanding_env import simulator as sim
 from shiplanding_env.briefing import Briefing
-from shiplanding_env.disturbances import Disturbance, disturbance_rng
+from shiplanding_env.disturbances import Disturbance, airframe_deviations, disturbance_rng
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.landing import SuccessThresholds, landing_report
 from shiplanding_env.observation import OBSERVATIONS, PRIVILEGED
@@ -18,6 +18,8 @@ from shiplanding_env.params import QuadrotorParams
 from shiplanding_env.reward import RewardWeights, reward_terms, terminal_reward
 from shiplanding_env.samplers import ScenarioSampler, make_sampler
 from shiplanding_env.scenario import Scenario
+from shiplanding_env.sensors import SensorModel, episode_key, sensor_rng
+from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY
 
 OBSERVATION_NAMES = PRIVILEGED.names
 OBSERVATION_SIZE = PRIVILEGED.size
@@ -196,6 +198,7 @@ class ShipLandingEnv(gym.Env):
         reward_weights: RewardWeights | None = None,
         disturbance: Disturbance | None = None,
         observation: str = "paper",
+        sensors: SensorModel | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -218,6 +221,10 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"reward_weights must be a RewardWeights, got {type(reward_weights).__name__}")
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {sorted(OBSERVATIONS)}, got {observation!r}")
+        if sensors is not None and not isinstance(sensors, SensorModel):
+            raise ValueError(f"sensors must be a shiplanding_env.SensorModel, got {type(sensors).__name__}")
+        if sensors is not None and observation != "sensors":
+            raise ValueError(f"sensors= sets the noise of observation='sensors'; this env observes {observation!r}")
         if disturbance is not None and not isinstance(disturbance, Disturbance):
             raise ValueError(f"disturbance must be a shiplanding_env.disturbances.Disturbance, "
                              f"got {type(disturbance).__name__}")
@@ -247,6 +254,7 @@ class ShipLandingEnv(gym.Env):
         else:
             self.action_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
         self.observation = observation
+        self.sensors = (sensors or SensorModel()) if observation == "sensors" else None
         self.observation_spec = OBSERVATIONS[observation]
         self.observation_space = self.observation_spec.space()
         self._obs_low, self._obs_high = self.observation_spec.low, self.observation_spec.high
@@ -256,14 +264,15 @@ class ShipLandingEnv(gym.Env):
                            for r in ("water", *sim.LIMIT_REASONS.values())}
         self.constants = self.quadrotor.dynamics_constants()
         mode = sim.MODE_ATTITUDE if action_mode == "attitude" else sim.MODE_TORQUES
-        kind = sim.OBSERVE_DECK if observation == "deck" else sim.OBSERVE_PAPER
+        kind = {"paper": sim.OBSERVE_PAPER, "deck": sim.OBSERVE_DECK, "sensors": sim.OBSERVE_SENSORS}[observation]
         self.model = sim.model_array(self.quadrotor, self.control_period, self.substeps, mode, ATTITUDE_GAINS,
-                                     ENVELOPE, self.reward_weights.shaping_array(), kind)
+                                     ENVELOPE, self.reward_weights.shaping_array(), kind, self.sensors)
         self._applied = np.zeros(4)
         self._wrench = np.zeros(WRENCH_SIZE)
         self._work = np.zeros(sim.WORK_SIZE)
         self._obs = np.zeros(self.observation_spec.size, dtype=np.float32)
         self._noise_rng: np.random.Generator | None = None
+        self._sensor_rng: np.random.Generator | None = None
         self.scenario: Scenario | None = None
         self.state = np.zeros(STATE_SIZE)
         self.time = 0.0
@@ -277,9 +286,13 @@ class ShipLandingEnv(gym.Env):
         return self.action_offset + self.action_scale * action if self.normalize_actions else action
 
     def briefing(self) -> Briefing:
-        """What a controller may know about this episode at reset (privileged: the true scenario)."""
+        """What a controller may know about this episode at reset: the true scenario in the privileged
+        observation modes; in the sensor mode only the public facts (pad, deck, nominal quadrotor, sensors)."""
         if self.scenario is None:
             raise RuntimeError("briefing() called before reset()")
+        if self.observation == "sensors":
+            return Briefing.public(self.scenario, self.quadrotor, self.control_period, self.action_mode,
+                                   self.normalize_actions, self.sensors)
         return Briefing.privileged(self.scenario, self.quadrotor, self.control_period, self.action_mode,
                                    self.normalize_actions, self.observation)
 
@@ -287,6 +300,8 @@ class ShipLandingEnv(gym.Env):
         super().reset(seed=seed)
         if self.disturbance is not None and (seed is not None or self._noise_rng is None):
             self._noise_rng = disturbance_rng(self.np_random)
+        if self.sensors is not None and (seed is not None or self._sensor_rng is None):
+            self._sensor_rng = sensor_rng(self.np_random)
         options = dict(options or {})
         scenario = options.pop("scenario", None)
         if options:
@@ -297,9 +312,11 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"options['scenario'] must be a shiplanding_env.Scenario, got {type(scenario).__name__}")
         self.scenario = scenario
         self._world = scenario.world_array(self.quadrotor.gear_height)
+        if self.sensors is not None:
+            self._world[W_SENSOR_KEY] = episode_key(self._sensor_rng)
         self.state = scenario.initial_state()
         self.time = 0.0
-        sim.forget_peak(self._work)
+        sim.start_episode(self._work)
         limit, self._potential = sim.observe(self.state, 0.0, self._world, self.model, self._obs_low,
                                              self._obs_high, self._obs, self._work)
         if limit != sim.LIMIT_NONE:
@@ -312,6 +329,7 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"scenario starts with the landing gear touching the surface: {scenario!r}")
         if self.disturbance is not None:
             self.disturbance.reset(0, self._noise_rng, scenario)
+            self._world[AIRFRAME_SLOTS] = airframe_deviations(self.disturbance, 0)
         self._done = False
         if self.render_mode == "human":
             self.render()

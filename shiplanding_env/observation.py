@@ -105,5 +105,32 @@ PRIVILEGED_DECK = ObservationSpec((
 """The privileged observation of the irregular-sea ids: the relative state, the true deck motion (heave, roll,
 pitch and their rates), the true next heave maximum (the oracle), and the sea state's Hs and Tp."""
 
-OBSERVATIONS = {"paper": PRIVILEGED, "deck": PRIVILEGED_DECK}
+SENSORS = ObservationSpec((
+    ObservationField("x_rel", -25, 25, "m", "x of the centroid relative to the pad centre (relative positioning)"),
+    ObservationField("y_rel", -25, 25, "m", "y of the centroid relative to the pad centre (relative positioning)"),
+    ObservationField("z_rel", -10, 25, "m", "z of the centroid above the pad centre (relative positioning)"),
+    ObservationField("vx_rel", -20, 20, "m/s", "x velocity relative to the pad centre"),
+    ObservationField("vy_rel", -20, 20, "m/s", "y velocity relative to the pad centre"),
+    ObservationField("vz_rel", -25, 25, "m/s", "vertical velocity relative to the pad centre"),
+    ObservationField("roll", -1.3, 1.3, "rad", "roll (AHRS)"),
+    ObservationField("pitch", -1.3, 1.3, "rad", "pitch (AHRS)"),
+    ObservationField("yaw", -math.pi, math.pi, "rad", "yaw (AHRS), wrapped to [-pi, pi)"),
+    ObservationField("p", -30, 30, "rad/s", "body roll rate (gyroscope)"),
+    ObservationField("q", -30, 30, "rad/s", "body pitch rate (gyroscope)"),
+    ObservationField("r", -30, 30, "rad/s", "body yaw rate (gyroscope)"),
+    ObservationField("vx", -20, 20, "m/s", "own x velocity over ground (GNSS)"),
+    ObservationField("vy", -20, 20, "m/s", "own y velocity over ground (GNSS)"),
+    ObservationField("vz", -25, 25, "m/s", "own vertical velocity (GNSS)"),
+    ObservationField("altitude", -10, 30, "m", "own height above mean sea level (GNSS)"),
+    ObservationField("deck_heave", -5, 5, "m", "pad-centre height about the deck's mean, broadcast (late)"),
+    ObservationField("deck_heave_rate", -25, 25, "m/s", "pad-centre vertical speed, broadcast by the vessel (late)"),
+    ObservationField("deck_roll", -1.3, 1.3, "rad", "deck roll, broadcast by the vessel (late)"),
+    ObservationField("deck_pitch", -1.3, 1.3, "rad", "deck pitch, broadcast by the vessel (late)"),
+    ObservationField("gear_clearance", -1, 25, "m", "landing-gear clearance above the surface below (rangefinder)"),
+))
+"""The sensor-only observation: what the quadrotor's own sensors and the vessel's motion broadcast tell
+(noise, bias and latency from :class:`shiplanding_env.sensors.SensorModel`); no wave parameters and no
+time to the next peak."""
+
+OBSERVATIONS = {"paper": PRIVILEGED, "deck": PRIVILEGED_DECK, "sensors": SENSORS}
 """Observation modes by name (the env's ``observation`` argument)."""

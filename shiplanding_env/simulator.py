@@ -38,6 +38,7 @@ from shiplanding_env.dynamics import (
     state_derivative,
 )
 from shiplanding_env.params import QuadrotorParams
+from shiplanding_env.sensors import SENSOR_FIELDS, SensorModel
 from shiplanding_env.world import (
     DECK_LINEAR_RESPONSE,
     DECK_MOTION_SIZE,
@@ -48,9 +49,15 @@ from shiplanding_env.world import (
     W_EPISODE_CREST,
     W_GEAR_HEIGHT,
     W_HS,
+    W_INERTIA_DEV,
+    W_MASS_DEV,
     W_PAD_RADIUS,
     W_PERIOD,
+    W_ROTOR_TAU,
+    W_SENSOR_KEY,
     W_SURFACE_TOP,
+    W_THRUST_DEV,
+    W_TORQUE_DEV,
     W_TP,
     W_VESSEL_VX,
     W_VESSEL_VY,
@@ -133,26 +140,35 @@ MODE_TORQUES, MODE_ATTITUDE = 0, 1
 M_MIX, M_MIX_INV = 0, 16  # 4x4 row-major each
 (M_W_LO, M_W_HI, M_STEP, M_SUBSTEPS, M_MODE, M_K_ANGLE, M_K_RATE, M_K_YAW, M_MAX_DISTANCE, M_MAX_ALTITUDE,
  M_MAX_SPEED, M_MAX_TILT, M_MAX_BODY_RATE, M_SHAPE_DISTANCE, M_SHAPE_SPEED, M_SHAPE_TILT, M_SHAPE_CREST,
- M_SHAPE_LOW, M_SAFE_MARGIN, M_OBSERVATION) = range(32, 52)
-MODEL_SIZE = 52
-OBSERVE_PAPER, OBSERVE_DECK = 0, 1
-"""Observation kinds (``M_OBSERVATION``): ShipLanding-v0's, and the irregular-sea ids' privileged deck one."""
+ M_SHAPE_LOW, M_SAFE_MARGIN, M_OBSERVATION, M_DECK_LATENCY) = range(32, 53)
+M_SENSOR_NOISE, M_SENSOR_BIAS = 53, 53 + SENSOR_FIELDS  # per-field noise and bias standard deviations
+MODEL_SIZE = 53 + 2 * SENSOR_FIELDS
+OBSERVE_PAPER, OBSERVE_DECK, OBSERVE_SENSORS = 0, 1, 2
+"""Observation kinds (``M_OBSERVATION``): ShipLanding-v0's, the irregular-sea ids' privileged deck one, and
+the sensor-only one."""
 
-WORK_SIZE = 72
-"""Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing)."""
+WORK_SIZE = 80
+"""Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing), and the few
+that carry over from one step to the next (the peak cache, the noise counter, the rotors' state)."""
+_LAGGED = 52  # work[52:56]: the rotors' mean input over a substep (lagging rotors)
 _MOTION = 56  # work[56:67]: deck motion scratch of observe
 PEAK_CACHE = 68
 """work[68:71]: the next deck-heave maximum found at time work[68] (NaN: none yet): its time and heave.
 The deck observation searches it again only once time passes it."""
+NOISE_COUNT = 72
+"""work[72]: how many sensor observations this episode has drawn (the noise generator's counter)."""
+ROTORS = 76
+"""work[76:80]: the input the lagging rotors deliver now (NaN: the episode's first, taken as commanded)."""
 
 
 def model_array(params: QuadrotorParams, control_period: float, substeps: int, mode: int, gains, limits,
-                shaping, observation: int = OBSERVE_PAPER) -> np.ndarray:
+                shaping, observation: int = OBSERVE_PAPER, sensors: SensorModel | None = None) -> np.ndarray:
     """Pack everything a kernel needs besides the world and the dynamics constants.
 
     ``gains`` = (k_angle, k_rate, k_yaw) of the attitude mode; ``limits`` = (max horizontal
     distance, max altitude, max speed, max |roll|/|pitch|, max body rate); ``shaping`` the
-    potential's weights (:meth:`RewardWeights.shaping_array`).
+    potential's weights (:meth:`RewardWeights.shaping_array`); ``sensors`` the noise of the
+    sensor observation.
     """
     model = np.zeros(MODEL_SIZE)
     mix = params.mixing_matrix()
@@ -166,6 +182,10 @@ def model_array(params: QuadrotorParams, control_period: float, substeps: int, m
     model[M_MAX_DISTANCE:M_MAX_BODY_RATE + 1] = limits
     model[M_SHAPE_DISTANCE:M_SAFE_MARGIN + 1] = shaping
     model[M_OBSERVATION] = observation
+    if sensors is not None:
+        model[M_DECK_LATENCY] = sensors.deck_latency
+        model[M_SENSOR_NOISE:M_SENSOR_NOISE + SENSOR_FIELDS] = sensors.noise_array()
+        model[M_SENSOR_BIAS:M_SENSOR_BIAS + SENSOR_FIELDS] = sensors.bias_array()
     return model
 
 
@@ -257,13 +277,48 @@ def _attitude_loop(x, command, model, c, out):
 
 
 @numba.njit(**_JIT)
+def _true_airframe(c, world):
+    """The dynamics constants of the episode's airframe: ``c`` with the world's mass and inertia deviations."""
+    mass, inertia = 1.0 + world[W_MASS_DEV], 1.0 + world[W_INERTIA_DEV]
+    return (c[0] * mass, c[1] * inertia, c[2] * inertia, c[3] * inertia, c[4], c[5], c[6], c[7], c[8], c[9], c[10])
+
+
+@numba.njit(**_JIT)
+def _rotor_output(command, world, h, work):
+    """The input the rotors deliver over a substep of length ``h`` for the saturated ``command``.
+
+    The thrust and torque coefficients of the episode's airframe scale it; rotors with a time constant
+    ``tau`` (``W_ROTOR_TAU`` > 0) follow it as a first-order lag, and the substep holds the lag's exact mean
+    over the substep, ``u + (r0 - u) tau / h (1 - e^{-h / tau})`` (so the impulse is exact), ending at
+    ``u + (r0 - u) e^{-h / tau}``. Written to ``work[_LAGGED:_LAGGED + 4]``, which is returned.
+    """
+    out = work[_LAGGED:_LAGGED + 4]
+    thrust, torque = 1.0 + world[W_THRUST_DEV], 1.0 + world[W_TORQUE_DEV]
+    out[0], out[1], out[2], out[3] = command[0] * thrust, command[1] * thrust, command[2] * thrust, command[3] * torque
+    tau = world[W_ROTOR_TAU]
+    if tau > 0.0:
+        decay = math.exp(-h / tau)
+        mean_gap = tau / h * (1.0 - decay)
+        for i in range(4):
+            u, r0 = out[i], work[ROTORS + i]
+            if math.isnan(r0):
+                r0 = u
+            out[i] = u + (r0 - u) * mean_gap
+            work[ROTORS + i] = u + (r0 - u) * decay
+    return out
+
+
+@numba.njit(**_JIT)
 def advance(x, t, action, wrench, applied, c, model, world, work):
     """Integrate one control period in place.
 
     Action mode MODE_TORQUES: ``action`` is the input, saturated once and held.
     MODE_ATTITUDE: ``action`` is an attitude command; the inner loop recomputes the input at
     every substep (zero-order hold at the substep rate). ``wrench`` (6: world force, body
-    torque) is held over the period. ``applied`` receives the mean saturated input.
+    torque) is held over the period. ``applied`` receives the mean input the rotors delivered.
+    ``c`` are the nominal constants (the attitude loop's); the dynamics use the episode's airframe
+    (the world's deviations, :func:`_true_airframe`, and :func:`_rotor_output`), which is ``c`` itself
+    when the world has none.
 
     Returns ``(contact, t_end)``: ``contact`` is CONTACT_NONE, CONTACT_DECK or
     CONTACT_WATER (then ``x`` and ``t_end`` are the state and time of first contact,
@@ -276,23 +331,25 @@ def advance(x, t, action, wrench, applied, c, model, world, work):
     substeps, h, mode = int(model[M_SUBSTEPS]), model[M_STEP], int(model[M_MODE])
     # The wrench as a tuple of values: held in registers, not reloaded from memory the RK4 stages write to.
     w = (wrench[0], wrench[1], wrench[2], wrench[3], wrench[4], wrench[5])
+    airframe = _true_airframe(c, world)
     x_next, tmp, x_try = work[0:12], work[12:24], work[24:36]
-    u, request, mean, ws = work[36:40], work[40:44], work[44:48], work[48:52]
+    command, request, mean, ws = work[36:40], work[40:44], work[44:48], work[48:52]
     mean[:] = 0.0
     if mode == MODE_TORQUES:
-        saturate_input(action, model, u, ws)
+        saturate_input(action, model, command, ws)
     for step in range(substeps):
         t0 = t + step * h
         if mode == MODE_ATTITUDE:
             _attitude_loop(x, action, model, c, request)
-            saturate_input(request, model, u, ws)
+            saturate_input(request, model, command, ws)
+        u = _rotor_output(command, world, h, work)
         for i in range(4):
             mean[i] += u[i]
-        _rk4(x, u, c, w, h, x_next, tmp)
+        _rk4(x, u, airframe, w, h, x_next, tmp)
         gap, surface = contact_gap(x_next, t0 + h, world)
         if gap <= 0.0:
-            tau = _locate_contact(x, t0, u, c, w, h, world, gap, x_try, tmp)
-            _rk4(x, u, c, w, tau, x_next, tmp)
+            tau = _locate_contact(x, t0, u, airframe, w, h, world, gap, x_try, tmp)
+            _rk4(x, u, airframe, w, tau, x_next, tmp)
             _, surface = exact_contact_gap(x_next, t0 + tau, world)
             x[:] = x_next
             for i in range(4):
@@ -334,9 +391,14 @@ def _locate_contact(x, t0, u, c, w, h, world, gap_end, x_try, tmp):
     return b
 
 
-def forget_peak(work):
-    """Invalidate the cached next deck maximum (a new episode's world)."""
+@numba.njit(**_JIT)
+def start_episode(work):
+    """Clear what carries over from step to step (a new episode): the cached next deck maximum, the
+    noise counter and the rotors' state."""
     work[PEAK_CACHE] = math.nan
+    work[NOISE_COUNT] = 0.0
+    for i in range(4):
+        work[ROTORS + i] = math.nan
 
 
 @numba.njit(**_JIT)
@@ -406,17 +468,91 @@ def _observe_deck(x, t, world, model, low, high, obs, work):
                                                   max(crest, 0.0), world, model)
 
 
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX_1, _MIX_2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
+_BIAS_SALT = np.uint64(0xB1A5B1A5B1A5B1A5)
+NOISE_STRIDE = 64
+"""Noise indices per observation: sample ``n``'s field ``j`` draws index ``n * NOISE_STRIDE + j``."""
+
+
+@numba.njit(**_JIT)
+def _splitmix64(z):
+    """SplitMix64's output function (Steele, Lea, Flood 2014) of the uint64 ``z``: a well-mixed uint64."""
+    z = z + _GOLDEN
+    z = (z ^ (z >> np.uint64(30))) * _MIX_1
+    z = (z ^ (z >> np.uint64(27))) * _MIX_2
+    return z ^ (z >> np.uint64(31))
+
+
+@numba.njit(**_JIT)
+def noise_uniform(key, index):
+    """A uniform number in (0, 1) that depends only on the uint64 ``key`` and ``index`` (counter-based)."""
+    z = _splitmix64(_splitmix64(key) ^ index)
+    return (float(z >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)
+
+
+@numba.njit(**_JIT)
+def noise_normal(key, index):
+    """A standard normal number of ``key`` and ``index`` (Box-Muller on two counter-based uniforms)."""
+    i = np.uint64(2) * index
+    u1, u2 = noise_uniform(key, i), noise_uniform(key, i + np.uint64(1))
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@numba.njit(**_JIT)
+def _observe_sensors(x, t, world, model, low, high, obs, work):
+    """The sensor-only observation (``observation.SENSORS``): the true readings plus the episode's bias and
+    white noise (:mod:`shiplanding_env.sensors`), the deck broadcast ``M_DECK_LATENCY`` late. Limits and
+    shaping from the true state, as the deck observation's."""
+    motion = work[_MOTION:_MOTION + DECK_MOTION_SIZE]
+    deck_motion(world, t - model[M_DECK_LATENCY], motion)
+    late_heave, late_rate, late_roll, late_pitch = motion[0], motion[1], motion[3], motion[4]
+    deck_motion(world, t, motion)
+    deck_z = world[W_DECK_OFFSET] + motion[0]
+    clearance, _ = exact_contact_gap(x, t, world)
+    values = (
+        x[X] - motion[7], x[Y] - motion[8], x[Z] - deck_z,
+        x[VX] - motion[9], x[VY] - motion[10], x[VZ] - motion[1],
+        x[ROLL], x[PITCH], x[YAW], x[P], x[Q], x[R],
+        x[VX], x[VY], x[VZ], x[Z],
+        late_heave, late_rate, late_roll, late_pitch, clearance,
+    )
+    key = np.uint64(world[W_SENSOR_KEY])
+    bias_key = key ^ _BIAS_SALT
+    sample = work[NOISE_COUNT]
+    work[NOISE_COUNT] = sample + 1.0
+    base = np.uint64(sample) * np.uint64(NOISE_STRIDE)
+    two_pi = 2.0 * math.pi
+    for i in range(len(values)):
+        value = values[i]
+        noise, bias = model[M_SENSOR_NOISE + i], model[M_SENSOR_BIAS + i]
+        if noise > 0.0:
+            value += noise * noise_normal(key, base + np.uint64(i))
+        if bias > 0.0:
+            value += bias * noise_normal(bias_key, np.uint64(i))
+        if i == 8:  # yaw, wrapped after the noise
+            value = (value + math.pi) % two_pi - math.pi
+        obs[i] = min(max(value, low[i]), high[i])
+    distance = math.hypot(values[0], values[1])
+    crest = world[W_EPISODE_CREST]
+    return _limit(x, distance, model), _potential(x, distance, math.hypot(values[3], values[4]), crest,
+                                                  max(crest, 0.0), world, model)
+
+
 @numba.njit(**_JIT)
 def observe(x, t, world, model, low, high, obs, work):
     """Fill the float32 observation of the model's kind; return ``(limit, potential)``.
 
-    ``OBSERVE_PAPER``: ``observation.PRIVILEGED``; ``OBSERVE_DECK``: ``observation.PRIVILEGED_DECK``.
+    ``OBSERVE_PAPER``: ``observation.PRIVILEGED``; ``OBSERVE_DECK``: ``observation.PRIVILEGED_DECK``;
+    ``OBSERVE_SENSORS``: ``observation.SENSORS``.
     ``limit`` says which limit (if any) the state is outside; ``potential`` is the
     reward-shaping potential of :mod:`shiplanding_env.reward`. The observation is clipped to
     ``[low, high]``.
     """
     if model[M_OBSERVATION] == OBSERVE_DECK:
         return _observe_deck(x, t, world, model, low, high, obs, work)
+    if model[M_OBSERVATION] == OBSERVE_SENSORS:
+        return _observe_sensors(x, t, world, model, low, high, obs, work)
     motion = work[_MOTION:_MOTION + DECK_MOTION_SIZE]
     deck_motion(world, t, motion)
     heave, heave_rate = motion[0], motion[1]
@@ -458,7 +594,7 @@ def _restart_env(i, queue, worlds, states, times, model, low, high, obs, potenti
     cursors[i] = row + 1
     steps[i] = 0
     times[i] = 0.0
-    work[i, PEAK_CACHE] = math.nan
+    start_episode(work[i])
     _, potentials[i] = observe(states[i], 0.0, worlds[i], model, low, high, obs[i], work[i])
 
 

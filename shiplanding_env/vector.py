@@ -31,14 +31,15 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from shiplanding_env import simulator as sim
-from shiplanding_env.disturbances import disturbance_rng
+from shiplanding_env.disturbances import airframe_deviations, disturbance_rng
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.env import ShipLandingEnv
 from shiplanding_env.landing import LANDING_FIELDS, landing_report
 from shiplanding_env.reward import landing_reward, terminal_reward
 from shiplanding_env.samplers import UniformScenarioSampler
 from shiplanding_env.scenario import Scenario
-from shiplanding_env.world import world_size
+from shiplanding_env.sensors import episode_key, sensor_rng
+from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
@@ -127,6 +128,7 @@ class ShipLandingVectorEnv(VectorEnv):
         self._reset_kernel = sim.batch_reset if parallel else sim.batch_reset_serial
         self._rngs: list[np.random.Generator] | None = None
         self._noise_rngs: list[np.random.Generator] | None = None
+        self._sensor_rngs: list[np.random.Generator] | None = None
 
     # --- episodes ------------------------------------------------------------------------------
     def scenario(self, index: int) -> Scenario:
@@ -152,6 +154,9 @@ class ShipLandingVectorEnv(VectorEnv):
                 scenario.world_array(gear, queue_worlds[i, 0])
                 queue_states[i, 0] = scenario.initial_state()
                 self._next_scenarios[i] = scenario
+            if self._sensor_rngs is not None:  # each episode's noise key, in the order the single env draws them
+                for row in rows:
+                    queue_worlds[i, row, W_SENSOR_KEY] = episode_key(self._sensor_rngs[i])
             cursors[i] = 0
 
     def _started(self, indices: np.ndarray) -> None:
@@ -162,6 +167,7 @@ class ShipLandingVectorEnv(VectorEnv):
         if self.disturbance is not None:
             for i in indices:
                 self.disturbance.reset(int(i), self._noise_rngs[i], self.scenario(int(i)))
+                self._worlds[i, AIRFRAME_SLOTS] = airframe_deviations(self.disturbance, int(i))
         cursors = self._queue[3]
         used_up = indices[cursors[indices] >= self._queue[0].shape[1]]
         if len(used_up):
@@ -190,6 +196,8 @@ class ShipLandingVectorEnv(VectorEnv):
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
             if self.disturbance is not None:
                 self._noise_rngs = [disturbance_rng(rng) for rng in self._rngs]
+            if self.config.sensors is not None:
+                self._sensor_rngs = [sensor_rng(rng) for rng in self._rngs]
             self._refill(everyone)
         self._reset_envs(everyone)
         self._autoreset[:] = False

@@ -22,6 +22,10 @@ Layout (``W_*`` offsets): a header, then ``M`` wave components of ``COMPONENT_SI
 ``W_SURFACE_TOP``         bound on the highest point of the water or the deck (contact test)
 ``W_HS``, ``W_TP``        significant wave height and peak period of a spectral sea (0: none)
 ``W_EPISODE_CREST``       highest pad-centre height over the episode (``Scenario.crest``)
+``W_SENSOR_KEY``          the episode's key of the sensor noise (an integer below 2^52; 0 without sensors)
+``W_MASS_DEV .. W_ROTOR_TAU``  the episode's airframe against the nominal one the controller knows:
+                          relative deviations of mass, inertia, thrust and yaw-torque coefficients
+                          (0: nominal) and the rotors' first-order time constant in s (0: instant)
 component ``j``           ``kx, ky, amplitude, omega, phase, rate`` at
                           ``HEADER_SIZE + COMPONENT_SIZE j`` (``rate = k . v_vessel - omega``),
                           then the deck's complex response per unit amplitude to it: heave
@@ -48,7 +52,9 @@ from shiplanding_env.params import GRAVITY
 
 (W_SEA_KIND, W_COMPONENTS, W_DECK_KIND, W_VESSEL_X0, W_VESSEL_Y0, W_VESSEL_VX, W_VESSEL_VY, W_DECK_OFFSET,
  W_DECK_RADIUS, W_PAD_RADIUS, W_GEAR_HEIGHT, W_CREST, W_PERIOD, W_HEADING, W_SURFACE_TOP, W_HS, W_TP,
- W_EPISODE_CREST) = range(18)
+ W_EPISODE_CREST, W_SENSOR_KEY, W_MASS_DEV, W_INERTIA_DEV, W_THRUST_DEV, W_TORQUE_DEV, W_ROTOR_TAU) = range(24)
+AIRFRAME_SLOTS = slice(W_MASS_DEV, W_ROTOR_TAU + 1)
+"""The header entries of the episode's airframe (written by a mismatch disturbance at reset)."""
 HEADER_SIZE = 24
 (C_KX, C_KY, C_AMPLITUDE, C_OMEGA, C_PHASE, C_RATE, C_HEAVE_RE, C_HEAVE_IM, C_ROLL_RE, C_ROLL_IM, C_PITCH_RE,
  C_PITCH_IM) = range(12)

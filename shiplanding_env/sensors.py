@@ -1,0 +1,120 @@
+"""What the sensors of the quadrotor and of the vessel tell: noise, bias and latency of each reading.
+
+The ``"sensors"`` observation (:data:`shiplanding_env.observation.SENSORS`) is the true value of
+each reading plus a per-episode constant bias plus white Gaussian noise, with the vessel's broadcast
+deck motion ``deck_latency`` seconds old. The defaults are datasheet-level figures of small-UAV
+hardware (documented in ``docs/sensors.md``):
+
+==========================  =========================  ==========================================
+reading                     default noise (1 sigma)    sensor it stands for
+==========================  =========================  ==========================================
+pad-relative position       2 cm                       RTK moving baseline / UWB / fiducial vision
+pad-relative velocity       5 cm/s                     the same, differentiated and filtered
+roll, pitch, yaw            0.2 deg, bias 0.3 deg      AHRS of the flight controller
+body rates                  0.01 rad/s, bias 0.005     MEMS gyroscope
+own velocity (world)        5 cm/s                     GNSS-RTK Doppler velocity
+own altitude (sea level)    3 cm                       GNSS-RTK height
+deck heave / heave rate     2 cm / 5 cm/s              the vessel's motion reference unit (MRU),
+deck roll / pitch           0.2 deg                    broadcast at the control rate, 0.1 s late
+gear clearance              2 cm                       downward laser rangefinder
+==========================  =========================  ==========================================
+
+The noise is drawn by a counter-based generator inside the compiled observation (a SplitMix64
+hash of the episode's key and the sample's index, then Box-Muller), not by a numpy Generator per
+step: the single env and every row of the native vector env then draw the same numbers without a
+Python call per env and step. The episode's key comes from a generator of its own (spawned from the
+env's seed), so sensors never shift the scenario or the disturbance streams.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+
+MAX_LATENCY = 1.0
+"""Longest deck-broadcast latency accepted, s."""
+SENSOR_STREAM = 0x5E5
+"""Spawn key of the sensors' generator (see :func:`sensor_rng`)."""
+KEY_LIMIT = 2**52
+"""Episode keys are integers below this, so that the world's float64 holds them exactly."""
+
+
+@dataclass(frozen=True)
+class SensorModel:
+    """Noise standard deviations (SI units), constant-bias standard deviations and the deck latency."""
+
+    relative_position: float = 0.02
+    relative_velocity: float = 0.05
+    attitude: float = 0.0035
+    attitude_bias: float = 0.005
+    body_rate: float = 0.01
+    body_rate_bias: float = 0.005
+    velocity: float = 0.05
+    altitude: float = 0.03
+    deck_heave: float = 0.02
+    deck_heave_rate: float = 0.05
+    deck_attitude: float = 0.0035
+    gear_clearance: float = 0.02
+    deck_latency: float = 0.1
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+                raise ValueError(f"SensorModel.{f.name} must be a finite number >= 0, got {value!r}")
+        if self.deck_latency > MAX_LATENCY:
+            raise ValueError(f"SensorModel.deck_latency must be in [0, {MAX_LATENCY}] s, got {self.deck_latency!r}")
+
+    @classmethod
+    def exact(cls) -> SensorModel:
+        """Noise-free, bias-free, no latency: the sensor layout with true readings (for tests and ablations)."""
+        return cls(**{f.name: 0.0 for f in fields(cls)})
+
+    def scaled(self, factor: float) -> SensorModel:
+        """Every noise and bias level times ``factor`` (the latency unchanged)."""
+        if not (isinstance(factor, (int, float)) and math.isfinite(factor) and factor >= 0):
+            raise ValueError(f"SensorModel.scaled factor must be a finite number >= 0, got {factor!r}")
+        values = {k: v * factor for k, v in asdict(self).items() if k != "deck_latency"}
+        return SensorModel(**values, deck_latency=self.deck_latency)
+
+    def noise_array(self) -> np.ndarray:
+        """Per-field noise standard deviation, in the order of ``observation.SENSORS``."""
+        return np.array([self.relative_position] * 3 + [self.relative_velocity] * 3 + [self.attitude] * 3
+                        + [self.body_rate] * 3 + [self.velocity] * 3 + [self.altitude]
+                        + [self.deck_heave, self.deck_heave_rate, self.deck_attitude, self.deck_attitude]
+                        + [self.gear_clearance])
+
+    def bias_array(self) -> np.ndarray:
+        """Per-field standard deviation of the constant bias drawn each episode (attitude and rates only)."""
+        bias = np.zeros(SENSOR_FIELDS)
+        bias[6:9] = self.attitude_bias
+        bias[9:12] = self.body_rate_bias
+        return bias
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+SENSOR_FIELDS = 21
+"""Entries of the sensor observation (``observation.SENSORS``)."""
+
+
+def sensor_rng(env_rng: np.random.Generator) -> np.random.Generator:
+    """The generator of an env's episode keys, from the seed of its scenario generator ``env_rng``.
+
+    A fixed spawn key (not ``SeedSequence.spawn``, whose counter would depend on who spawned before) keeps
+    it independent of the scenario and the disturbance streams and the same in the single and vector env.
+    """
+    seed_seq = env_rng.bit_generator.seed_seq
+    child = np.random.SeedSequence(seed_seq.entropy, spawn_key=(*seed_seq.spawn_key, SENSOR_STREAM))
+    return np.random.Generator(np.random.PCG64(child))
+
+
+def episode_key(rng: np.random.Generator) -> float:
+    """One episode's noise key (an integer below 2^52, as a float64 for the world header)."""
+    return float(rng.integers(1, KEY_LIMIT))
+
+
+__all__ = ["KEY_LIMIT", "MAX_LATENCY", "SENSOR_FIELDS", "SensorModel", "episode_key", "sensor_rng"]

@@ -1,0 +1,189 @@
+"""Wind: a mean wind plus Dryden turbulence (MIL-F-8785C, low altitude), and the airframe's drag in it.
+
+Turbulence (MIL-F-8785C section 3.7, the form MIL-HDBK-1797 repeats): three velocity components
+in the wind axes (``u`` along the mean wind, ``v`` across it, ``w`` vertical) with the Dryden
+spectra in spatial frequency ``Omega`` (rad/m), each one-sided so that it integrates to sigma^2:
+
+* ``Phi_u(Omega) = sigma_u^2 (2 L_u / pi) / (1 + (L_u Omega)^2)``
+* ``Phi_v(Omega) = sigma_v^2 (L_v / pi) (1 + 3 (L_v Omega)^2) / (1 + (L_v Omega)^2)^2`` (and ``w`` alike).
+
+Low altitude (h in ft, 10 <= h <= 1000): ``L_w = h``, ``L_u = L_v = h / (0.177 + 0.000823 h)^1.2``,
+``sigma_w = 0.1 W20`` and ``sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4``, ``W20`` the wind
+speed at 20 ft. Taylor's frozen-turbulence hypothesis turns space into time at the airspeed ``V``:
+``omega = V Omega``. A quadrotor landing hovers, so its airspeed is about the mean wind speed; we take
+``V = max(W20, 1 m/s)`` (the floor keeps the time scales finite in a calm). Below 10 ft the scale
+lengths of 10 ft are used (the spec stops there).
+
+The gusts are made by passing unit white noise through the Dryden forming filters, discretised
+with the bilinear transform of ``scipy.signal`` at ``GUST_STEP``; each record starts from the
+filters' stationary state (a burn-in of ten time constants), so the first gust of an episode is
+as strong as any other.
+
+Drag: ``F = -1/2 rho CdA |v_a| v_a`` per world axis, ``v_a`` the airframe's velocity relative to
+the air (ground velocity minus wind). With the default areas a 5 m/s wind pushes a hovering
+quadrotor with 0.61 N sideways (1/2 x 1.225 x 0.04 x 25), inside the 0.5-1 N of such 1 kg
+airframes. This drag comes on top of the nominal model's linear drag (``QuadrotorParams.linear_drag``,
+relative to the ground): the controller knows the latter, not the wind.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import signal
+
+from shiplanding_env.disturbances import Disturbance
+
+FEET = 0.3048
+AIR_DENSITY = 1.225
+"""Sea-level air density, kg/m^3 (ISA)."""
+GUST_STEP = 0.05
+"""Sample period (s) of the turbulence records; the wind is interpolated linearly between samples."""
+GUST_RECORD = 60.0
+"""Seconds of turbulence drawn at a time (a record is extended when an episode runs past it)."""
+MIN_AIRSPEED = 1.0
+"""Floor on the airspeed of the frozen-turbulence hypothesis, m/s."""
+MAX_WIND = 30.0
+"""Largest mean wind accepted, m/s (a storm; far beyond where a small quadrotor can fly)."""
+
+
+def dryden_parameters(w20: float, altitude: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(sigma_uvw, L_uvw)`` in m/s and m of the low-altitude Dryden model for the wind speed ``w20``
+    (m/s) at 20 ft and the altitude (m); the altitude is clamped to [10, 1000] ft."""
+    h = min(max(altitude / FEET, 10.0), 1000.0)
+    base = 0.177 + 0.000823 * h
+    scale_uv = h / base**1.2 * FEET
+    sigma_w = 0.1 * w20
+    sigma_uv = sigma_w / base**0.4
+    return np.array([sigma_uv, sigma_uv, sigma_w]), np.array([scale_uv, scale_uv, h * FEET])
+
+
+def dryden_psd(omega, sigma: float, scale: float, airspeed: float, longitudinal: bool) -> np.ndarray:
+    """One-sided Dryden PSD in temporal frequency ``omega`` (rad/s), (m/s)^2 / (rad/s): the spatial spectrum
+    over ``airspeed`` at ``Omega = omega / airspeed``."""
+    big = np.asarray(omega, dtype=np.float64) * scale / airspeed
+    if longitudinal:
+        return sigma**2 * 2.0 * scale / (math.pi * airspeed) / (1.0 + big**2)
+    return sigma**2 * scale / (math.pi * airspeed) * (1.0 + 3.0 * big**2) / (1.0 + big**2) ** 2
+
+
+def forming_filter(sigma: float, scale: float, airspeed: float, longitudinal: bool, step: float = GUST_STEP):
+    """Discrete ``(b, a)`` whose output, for unit-variance white noise sampled every ``step``, has the
+    Dryden PSD: ``|H(j omega)|^2 = pi Phi(omega) / step`` (the noise's one-sided PSD is ``step / pi``)."""
+    t = scale / airspeed
+    if longitudinal:
+        num, den = [sigma * math.sqrt(2.0 * t / step)], [t, 1.0]
+    else:
+        gain = sigma * math.sqrt(t / step)
+        num, den = [gain * math.sqrt(3.0) * t, gain], [t * t, 2.0 * t, 1.0]
+    b, a, _ = signal.cont2discrete((num, den), step, method="bilinear")
+    return np.ravel(b), np.ravel(a)
+
+
+class DrydenGust:
+    """One episode's turbulence: gust velocities (u, v, w in the wind axes) over time, drawn from ``rng``."""
+
+    def __init__(self, sigma, scale, airspeed: float, rng: np.random.Generator) -> None:
+        self.rng = rng
+        self.filters = [forming_filter(s, length, airspeed, axis == 0) for axis, (s, length) in
+                        enumerate(zip(sigma, scale))]
+        settle = int(math.ceil(10.0 * max(scale) / airspeed / GUST_STEP))
+        self._state = [np.zeros(len(a) - 1) for _, a in self.filters]
+        self.samples = np.zeros((0, 3))
+        self._draw(settle)  # burn-in: start from the stationary state
+        self.samples = np.zeros((0, 3))
+        self._draw(int(GUST_RECORD / GUST_STEP) + 1)
+
+    def _draw(self, n: int) -> None:
+        noise = self.rng.standard_normal((n, 3))
+        chunk = np.empty((n, 3))
+        for axis, (b, a) in enumerate(self.filters):
+            chunk[:, axis], self._state[axis] = signal.lfilter(b, a, noise[:, axis], zi=self._state[axis])
+        self.samples = np.vstack([self.samples, chunk])
+
+    def at(self, time: float) -> np.ndarray:
+        """Gust velocity (u, v, w) at ``time`` >= 0 s, linear between samples."""
+        position = max(time, 0.0) / GUST_STEP
+        k = int(position)
+        while k + 1 >= len(self.samples):
+            self._draw(int(GUST_RECORD / GUST_STEP))
+        frac = position - k
+        return (1.0 - frac) * self.samples[k] + frac * self.samples[k + 1]
+
+
+def drag_force(relative_air_velocity, cda, density: float = AIR_DENSITY) -> np.ndarray:
+    """Quadratic drag ``-1/2 rho CdA |v_a| v_a`` per axis (N) for the airframe's velocity relative to the air."""
+    v = np.asarray(relative_air_velocity, dtype=np.float64)
+    return -0.5 * density * np.asarray(cda) * np.linalg.norm(v) * v
+
+
+def _range(name: str, value, low: float, high: float, unit: str) -> tuple[float, float]:
+    """A ``(lo, hi)`` range (or one number for both) inside [low, high]."""
+    try:
+        lo, hi = (float(value), float(value)) if isinstance(value, (int, float)) else (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"DrydenWind.{name} must be a number or (low, high) in {unit}, got {value!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and low <= lo <= hi <= high):
+        raise ValueError(f"DrydenWind.{name} must lie in [{low}, {high}] {unit} with low <= high, got {value!r}")
+    return lo, hi
+
+
+class DrydenWind(Disturbance):
+    """Mean wind plus Dryden turbulence, pushing the airframe through its quadratic drag.
+
+    Parameters
+    ----------
+    mean_speed : m/s, a number or a range ``(lo, hi)`` drawn uniformly per episode (taken as ``W20``).
+    direction : rad (the direction the wind blows towards, from +x), or ``None`` for uniform per episode.
+    turbulence : ``False`` for the mean wind alone.
+    altitude : m, the height the scale lengths and intensities are taken at (3 m: the landing's).
+    cda : drag area ``C_D A`` per world axis, m^2 (x, y, z).
+    """
+
+    def __init__(self, mean_speed=(0.0, 5.0), direction: float | None = None, turbulence: bool = True,
+                 altitude: float = 3.0, cda=(0.04, 0.04, 0.08)) -> None:
+        self.mean_speed = _range("mean_speed", mean_speed, 0.0, MAX_WIND, "m/s")
+        if direction is not None and not (isinstance(direction, (int, float)) and math.isfinite(direction)):
+            raise ValueError(f"DrydenWind.direction must be a finite angle in rad or None, got {direction!r}")
+        if not isinstance(turbulence, bool):
+            raise ValueError(f"DrydenWind.turbulence must be True or False, got {turbulence!r}")
+        if not (isinstance(altitude, (int, float)) and math.isfinite(altitude) and 0.0 < altitude <= 300.0):
+            raise ValueError(f"DrydenWind.altitude must be in (0, 300] m, got {altitude!r}")
+        cda = tuple(float(v) for v in np.atleast_1d(cda))
+        if len(cda) != 3 or not all(math.isfinite(v) and 0.0 <= v <= 1.0 for v in cda):
+            raise ValueError(f"DrydenWind.cda must be 3 drag areas in [0, 1] m^2, got {cda!r}")
+        self.direction, self.turbulence, self.altitude, self.cda = direction, turbulence, float(altitude), cda
+        self._episodes: dict[int, tuple[np.ndarray, np.ndarray, DrydenGust | None]] = {}
+
+    def __repr__(self) -> str:
+        return (f"DrydenWind(mean_speed={self.mean_speed}, direction={self.direction}, "
+                f"turbulence={self.turbulence}, altitude={self.altitude}, cda={self.cda})")
+
+    def reset(self, index, rng, scenario) -> None:
+        lo, hi = self.mean_speed
+        speed = lo + (hi - lo) * float(rng.random())
+        heading = float(rng.uniform(0.0, 2.0 * math.pi)) if self.direction is None else float(self.direction)
+        axes = np.array([[math.cos(heading), -math.sin(heading), 0.0], [math.sin(heading), math.cos(heading), 0.0],
+                         [0.0, 0.0, 1.0]])  # columns: u, v, w directions in the world frame
+        gust_rng = np.random.Generator(np.random.PCG64(int(rng.integers(2**63))))
+        gust = None
+        if self.turbulence and speed > 0.0:
+            sigma, scale = dryden_parameters(speed, self.altitude)
+            gust = DrydenGust(sigma, scale, max(speed, MIN_AIRSPEED), gust_rng)
+        self._episodes[index] = (speed * axes[:, 0], axes, gust)
+
+    def wind(self, index: int, time: float) -> np.ndarray:
+        """The wind velocity (world frame, m/s) env ``index`` meets at ``time``."""
+        mean, axes, gust = self._episodes[index]
+        return mean if gust is None else mean + axes @ gust.at(time)
+
+    def wrench(self, index, time, state, out) -> None:
+        force = drag_force(state[3:6] - self.wind(index, time), self.cda)
+        out[0] += force[0]
+        out[1] += force[1]
+        out[2] += force[2]
+
+
+__all__ = ["AIR_DENSITY", "DrydenGust", "DrydenWind", "drag_force", "dryden_parameters", "dryden_psd",
+           "forming_filter"]
