@@ -22,7 +22,7 @@ __all__ = [
     "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
     "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
     "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
-    "sample_paper_scenario", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs",
+    "sample_paper_scenario", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs", "sensor_world",
 ]
 __version__ = "0.1.0"
 
@@ -33,6 +33,20 @@ SEA_STATE_WORLD = {"scenario_sampler": "sea-states", "observation": "deck",
                    "thresholds": ROLLING_DECK_THRESHOLDS}
 """The irregular-sea world: WMO sea states 2-4 (``SeaStateSampler``), the box-barge USV's RAO deck, the
 privileged deck observation, success within 10 deg of the deck normal."""
+
+
+def sensor_world(sea_world: dict | None = None) -> dict:
+    """The sensor world's env arguments on a sea world (``{}``: the paper's sea, or ``SEA_STATE_WORLD``):
+    the ``"sensors"`` observation with the default :class:`~shiplanding_env.sensors.SensorModel`, a mean
+    wind of 0-5 m/s with Dryden gusts, and an airframe drawn per episode (mass and inertia +-15 %,
+    thrust and torque coefficients +-5 %, rotor time constant 0-40 ms)."""
+    from shiplanding_env.disturbances import AirframeMismatch, Disturbances
+    from shiplanding_env.wind import DrydenWind
+
+    world = dict(sea_world or {})
+    world.update(observation="sensors", disturbance=Disturbances(DrydenWind(), AirframeMismatch()))
+    return world
+
 
 def world_kwargs(scenario: Scenario) -> dict:
     """The env arguments a scenario is run under when none are given (rollouts, the evaluation):
@@ -50,6 +64,10 @@ ENV_IDS = {
     "ShipLanding-SeaState-v0": dict(SEA_STATE_WORLD),
     "ShipLanding-SeaState-Normalized-v0": {**SEA_STATE_WORLD, "normalize_actions": True},
     "ShipLanding-SeaState-Attitude-v0": {**SEA_STATE_WORLD, "action_mode": "attitude"},
+    "ShipLanding-Sensors-v0": sensor_world(),
+    "ShipLanding-Sensors-Attitude-v0": {**sensor_world(), "action_mode": "attitude"},
+    "ShipLanding-SeaState-Sensors-v0": sensor_world(SEA_STATE_WORLD),
+    "ShipLanding-SeaState-Sensors-Attitude-v0": {**sensor_world(SEA_STATE_WORLD), "action_mode": "attitude"},
 }
 """Registered ids and the :class:`ShipLandingEnv` arguments each one fixes.
 
@@ -63,6 +81,10 @@ alone selects the mode, for clients that cannot pass keyword arguments (CleanRL,
 evaluation and ``record_video``). Each id also has the native vector entry point
 (``gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``, which passes
 the id's arguments to :class:`~shiplanding_env.vector.ShipLandingVectorEnv`).
+
+The ``-Sensors`` ids are the same seas seen through sensors only (:func:`sensor_world`): noisy, biased
+readings and a late deck broadcast, wind with gusts and an airframe that differs from the nominal one;
+their controllers are briefed without the sea (:meth:`Briefing.public`).
 """
 
 for _env_id, _env_kwargs in ENV_IDS.items():
