@@ -2,6 +2,8 @@
 
 * ``"nmpc"``: the paper's switched NMPC (:class:`controllers.nmpc.SwitchedNMPC`).
 * ``"naive"``: the same NMPC that descends as soon as it is aligned, with no peak timing.
+* ``"robust-nmpc"``: the NMPC with a disturbance estimate, a tilt bound and a sensor-only mode
+  (:class:`controllers.robust_nmpc.RobustNMPC`).
 * ``"ppo"``: the shipped PPO agent (:class:`controllers.ppo.PPOController`; ``path=`` for another).
 """
 
@@ -22,6 +24,12 @@ def _naive(**kwargs):
     return SwitchedNMPC(wait_for_peak=False, **kwargs)
 
 
+def _robust_nmpc(**kwargs):
+    from shiplanding.controllers.robust_nmpc import RobustNMPC
+
+    return RobustNMPC(**kwargs)
+
+
 def _ppo(**kwargs):
     from shiplanding.controllers.ppo import PPOController
 
@@ -31,5 +39,6 @@ def _ppo(**kwargs):
 register("nmpc", _nmpc)
 register("ppo", _ppo)
 register("naive", _naive)
+register("robust-nmpc", _robust_nmpc)
 
 __all__ = ["Controller", "available", "make", "register"]

@@ -118,12 +118,17 @@ class SwitchedNMPC:
         self.wait_for_peak = wait_for_peak
         self.descent_speed = descent_speed
         self.solver = solver
-        self.ocp = LandingOCP(self.quadrotor, horizon, self.sample_time, rk4_steps)
+        self.ocp = self._make_ocp(rk4_steps)
         self.scenario: Scenario | None = None
+        self._spec = None  # the observation layout of the episode (set by reset)
         self.qp_failures = 0
         self.ipopt_failures = 0
         self.history: list[StepDiagnostics] = []
         self.env_kwargs: dict = {}
+
+    def _make_ocp(self, rk4_steps: int) -> LandingOCP:
+        """The paper's OCP (subclasses add a disturbance or constraints)."""
+        return LandingOCP(self.quadrotor, self.horizon, self.sample_time, rk4_steps)
 
     # --- episode -----------------------------------------------------------------------------
     def reset(self, briefing: Briefing | Scenario) -> None:
@@ -144,6 +149,7 @@ class SwitchedNMPC:
         self._z: np.ndarray | None = None
         self._lin = None
         self._w_prev = np.full(4, self.ocp.w_hover)
+        self._disturbance: np.ndarray | None = None  # the force the prediction model adds (the robust NMPC's)
         self._yaw = None
         self.qp_failures = 0
         self.ipopt_failures = 0
@@ -241,7 +247,7 @@ class SwitchedNMPC:
 
     # --- control -------------------------------------------------------------------------------
     def act(self, observation: np.ndarray) -> np.ndarray:
-        if self.scenario is None:
+        if self._spec is None:
             raise RuntimeError("act() called before reset(briefing)")
         observation = check_observation(type(self).__name__, observation, batch=False, spec=self._spec)
         start = time.perf_counter()
@@ -266,7 +272,7 @@ class SwitchedNMPC:
             guess = self._z if self._z is not None else self.ocp.hover_guess(x0_aug)
             guess = guess.copy()
             guess[self.ocp.layout.state_slice(0)] = x0_aug
-            z_nlp, ok, status = self.ocp.solve_nlp(guess, ref_b, ref_a, xi_value, bounds)
+            z_nlp, ok, status = self.ocp.solve_nlp(guess, ref_b, ref_a, xi_value, bounds, self._disturbance)
             solver_used = "ipopt"
             if ok and np.all(np.isfinite(z_nlp)):
                 z = z_nlp
@@ -282,9 +288,9 @@ class SwitchedNMPC:
         # Preparation for the next sample: shift and linearise the dynamics there.
         start = time.perf_counter()
         self._w_prev = w0
-        self._z = self.ocp.shift(z)
+        self._z = self.ocp.shift(z, self._disturbance)
         if self.solver == "rti":
-            self._lin = self.ocp.dynamics_data(self._z)
+            self._lin = self.ocp.linearise(self._z, self._disturbance)
         preparation_time = time.perf_counter() - start
 
         self.history.append(StepDiagnostics(t, stage, g, n_max, xi_value, solver_used, status, feedback_time,

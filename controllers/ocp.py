@@ -74,15 +74,23 @@ class LandingOCP:
     q_b, q_a, q_nb, q_na : 12x12 state weights of (16)-(17).
     q_u : 4x4 weight of ``Delta u`` in physical units (N, N m).
     codegen : compile the dynamics linearisation to C (:mod:`controllers.codegen`).
+    disturbance : the prediction model takes a constant world-frame force ``d`` (N, 3) as a parameter
+        (offset-free control: an estimator supplies it); then ``dynamics_data(z, d)`` and
+        ``solve_nlp(..., disturbance=d)``.
+    tilt_limit : bound on |roll| and |pitch| (rad) of every predicted state after the first, or
+        ``None``; :meth:`fixed_initial_bounds` widens it where the current state already exceeds it,
+        so that the QP stays feasible.
     """
 
     def __init__(self, params: QuadrotorParams, horizon: int = 20, sample_time: float = 0.1,
                  rk4_steps: int = 2, q_b=None, q_a=None, q_nb=None, q_na=None, q_u=None,
-                 codegen: bool = True) -> None:
+                 codegen: bool = True, disturbance: bool = False, tilt_limit: float | None = None) -> None:
         self.params = params
         self.horizon = horizon
         self.sample_time = sample_time
         self.layout = OCPLayout(horizon)
+        self.disturbance = disturbance
+        self.tilt_limit = tilt_limit
         q_b = paper_state_weight() if q_b is None else np.asarray(q_b, dtype=float)
         q_a = paper_state_weight() if q_a is None else np.asarray(q_a, dtype=float)
         q_nb = paper_state_weight() if q_nb is None else np.asarray(q_nb, dtype=float)
@@ -98,22 +106,31 @@ class LandingOCP:
         c = params.dynamics_constants()
         x = ca.SX.sym("x", NX)
         w = ca.SX.sym("w", NU)
+        d = ca.SX.sym("d", 3)
         u = ca.mtimes(ca.DM(self.input_matrix), w)
         h = sample_time / rk4_steps
+        wrench = (d[0], d[1], d[2], 0.0, 0.0, 0.0) if disturbance else (0.0,) * 6
         xs = x
         for _ in range(rk4_steps):
-            k1 = casadi_state_derivative(xs, u, c)
-            k2 = casadi_state_derivative(xs + 0.5 * h * k1, u, c)
-            k3 = casadi_state_derivative(xs + 0.5 * h * k2, u, c)
-            k4 = casadi_state_derivative(xs + h * k3, u, c)
+            k1 = casadi_state_derivative(xs, u, c, wrench)
+            k2 = casadi_state_derivative(xs + 0.5 * h * k1, u, c, wrench)
+            k3 = casadi_state_derivative(xs + 0.5 * h * k2, u, c, wrench)
+            k4 = casadi_state_derivative(xs + h * k3, u, c, wrench)
             xs = xs + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
-        self.step_function = ca.Function("shoot", [x, w], [xs], ["x", "w"], ["x_next"])
+        if disturbance:
+            self.disturbed_step = ca.Function("shoot_d", [x, w, d], [xs], ["x", "w", "d"], ["x_next"])
+            self.step_function = ca.Function("shoot", [x, w], [ca.substitute(xs, d, ca.DM.zeros(3))],
+                                             ["x", "w"], ["x_next"])
+        else:
+            self.step_function = ca.Function("shoot", [x, w], [xs], ["x", "w"], ["x_next"])
+            self.disturbed_step = None
 
         n = self.layout.size
         z = ca.SX.sym("z", n)
         ref_b = ca.SX.sym("ref_b", NX, horizon + 1)
         ref_a = ca.SX.sym("ref_a", NX, horizon + 1)
         xi = ca.SX.sym("xi")
+        d_param = ca.SX.sym("d_param", 3)
         cost = 0
         gaps = []
         m = ca.DM(self.input_matrix)
@@ -128,7 +145,8 @@ class LandingOCP:
                 du = ca.mtimes(m, wk - xa[NX:])
                 cost += ca.bilin(ca.DM(q_u), du, du)
                 x_next = z[self.layout.state_slice(k + 1)]
-                gaps.append(self.step_function(xk, wk) - x_next[:NX])
+                predicted = self.disturbed_step(xk, wk, d_param) if disturbance else self.step_function(xk, wk)
+                gaps.append(predicted - x_next[:NX])
                 gaps.append(wk - x_next[NX:])
             else:
                 cost += xi * ca.bilin(ca.DM(q_nb), e_b, e_b) + (1 - xi) * ca.bilin(ca.DM(q_na), e_a, e_a)
@@ -146,6 +164,10 @@ class LandingOCP:
         for k in range(horizon):
             lbz[self.layout.input_slice(k)] = self.w_min
             ubz[self.layout.input_slice(k)] = 1.0
+        self._tilt_indices = np.array([self.layout.state_slice(k).start + i for k in range(1, horizon + 1)
+                                       for i in (6, 7)])
+        if tilt_limit is not None:
+            lbz[self._tilt_indices], ubz[self._tilt_indices] = -tilt_limit, tilt_limit
         self.lbz, self.ubz = lbz, ubz
 
         qp = {"h": self.cost_data.sparsity_out("H"), "a": self.dynamics_data.sparsity_out("A")}
@@ -155,7 +177,7 @@ class LandingOCP:
             "hpipm": {"mode": "speed", "iter_max": 100, "warm_start": 0},
         })
 
-        params_vec = ca.vertcat(ca.vec(ref_b), ca.vec(ref_a), xi)
+        params_vec = ca.vertcat(ca.vec(ref_b), ca.vec(ref_a), xi, *([d_param] if disturbance else []))
         nlp = {"x": z, "p": params_vec, "f": cost, "g": gap}
         self.nlp_solver = ca.nlpsol("landing_nlp", "ipopt", nlp, {
             "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
@@ -174,18 +196,33 @@ class LandingOCP:
         body = ca.reshape(z[: horizon * step], step, horizon)
         following = ca.horzcat(body[:NXA, 1:], z[horizon * step:])  # x~_{k+1}, k = 0..N-1
         x, w = body[:NX, :], body[NXA:, :]
-        predicted = self.step_function.map(horizon)(x, w)
+        if self.disturbance:
+            d = ca.MX.sym("d", 3)
+            predicted = self.disturbed_step.map(horizon)(x, w, ca.repmat(d, 1, horizon))
+            inputs, names, name = [z, d], ["z", "d"], "shiplanding_dynamics_data_d"
+        else:
+            predicted = self.step_function.map(horizon)(x, w)
+            inputs, names, name = [z], ["z"], "shiplanding_dynamics_data"
         gap = ca.vec(ca.vertcat(predicted - following[:NX, :], w - following[NX:, :]))
         jac = ca.jacobian(gap, z)
-        function = ca.Function("shiplanding_dynamics_data", [z], [jac, ca.mtimes(jac, z) - gap],
-                               ["z"], ["A", "b"])
+        function = ca.Function(name, inputs, [jac, ca.mtimes(jac, z) - gap], names, ["A", "b"])
         return compiled(function) if codegen else function
 
+    def linearise(self, z: np.ndarray, disturbance=None) -> tuple:
+        """``(A, b)`` of the shooting gaps at ``z`` (with the force ``disturbance`` where the model takes one)."""
+        if self.disturbance:
+            return self.dynamics_data(z, np.zeros(3) if disturbance is None else np.asarray(disturbance, dtype=float))
+        return self.dynamics_data(z)
+
     def fixed_initial_bounds(self, x0_aug: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Bounds of ``z`` with the first stage state fixed to ``x0_aug``."""
+        """Bounds of ``z`` with the first stage state fixed to ``x0_aug`` (and the tilt bound, if any, widened to
+        the current tilt plus 0.35 rad where that is larger: a state the bound cannot hold at once)."""
         lbz, ubz = self.lbz.copy(), self.ubz.copy()
         lbz[self.layout.state_slice(0)] = x0_aug
         ubz[self.layout.state_slice(0)] = x0_aug
+        if self.tilt_limit is not None:
+            limit = max(self.tilt_limit, abs(x0_aug[6]) + 0.35, abs(x0_aug[7]) + 0.35)
+            lbz[self._tilt_indices], ubz[self._tilt_indices] = -limit, limit
         return lbz, ubz
 
     def hover_guess(self, x0_aug: np.ndarray) -> np.ndarray:
@@ -208,16 +245,19 @@ class LandingOCP:
         return z, bool(stats.get("success", False)), str(stats.get("return_status", ""))
 
     def solve_nlp(self, z_guess: np.ndarray, ref_b: np.ndarray, ref_a: np.ndarray, xi: float,
-                  bounds: tuple):
+                  bounds: tuple, disturbance=None):
         """Converged solve with IPOPT; returns (z, success, status)."""
-        p = np.concatenate([ref_b.ravel(order="F"), ref_a.ravel(order="F"), [xi]])
+        extra = []
+        if self.disturbance:
+            extra = [np.zeros(3) if disturbance is None else np.asarray(disturbance, dtype=float)]
+        p = np.concatenate([ref_b.ravel(order="F"), ref_a.ravel(order="F"), [xi], *extra])
         lbz, ubz = bounds
         sol = self.nlp_solver(x0=z_guess, p=p, lbx=lbz, ubx=ubz, lbg=0.0, ubg=0.0)
         stats = self.nlp_solver.stats()
         z = np.asarray(sol["x"]).ravel()
         return z, bool(stats.get("success", False)), str(stats.get("return_status", ""))
 
-    def shift(self, z: np.ndarray) -> np.ndarray:
+    def shift(self, z: np.ndarray, disturbance=None) -> np.ndarray:
         """Shift a solution one interval ahead (the RTI warm start); extend with the last input."""
         lay = self.layout
         out = np.empty_like(z)
@@ -226,6 +266,9 @@ class LandingOCP:
         last_x = z[lay.state_slice(self.horizon)]
         last_w = z[lay.input_slice(self.horizon - 1)]
         out[lay.input_slice(self.horizon - 1)] = last_w
-        x_next = np.asarray(self.step_function(last_x[:NX], last_w)).ravel()
+        if disturbance is not None and self.disturbance:
+            x_next = np.asarray(self.disturbed_step(last_x[:NX], last_w, disturbance)).ravel()
+        else:
+            x_next = np.asarray(self.step_function(last_x[:NX], last_w)).ravel()
         out[lay.state_slice(self.horizon)] = np.concatenate([x_next, last_w])
         return out

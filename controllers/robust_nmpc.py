@@ -1,0 +1,290 @@
+"""The robust switched NMPC: offset-free under wind and mismatch, tilt-bounded, and able to fly on sensors.
+
+It keeps the paper's two stages, costs and RTI solver (:class:`~shiplanding.controllers.nmpc.SwitchedNMPC`)
+and adds what the paper's model-exact setting did not need:
+
+* **Offset-free tracking.** A Kalman filter on ``[v (3), d (3)]`` (the quadrotor's inertial velocity and a
+  constant world-frame force, a random walk) predicts the velocity with the nominal model over each
+  period and corrects with the measured velocity. The prediction model of the OCP adds ``d``, so a
+  steady wind, a wrong mass (a vertical force at hover) or an attitude bias (a horizontal one) leave no
+  steady offset: the cause of the paper NMPC's 0.15 m offsets and hovering above the alignment gate.
+* **A tilt bound** on |roll| and |pitch| of every predicted state (35 deg by default, HPIPM box
+  constraints), and a *carrot*: the approach reference is the pad's, but at most ``carrot`` metres
+  from the quadrotor, so a start 8 m away asks for a cruise, not for a 60-degree lunge.
+* **Sensor mode.** With the public briefing (no sea) it builds its own picture: the vessel's velocity
+  from own minus relative velocity, the pad's mean height from altitude minus relative height, and
+  the deck's future heave from a :class:`~shiplanding.controllers.deck_predictor.DeckPredictor` fed
+  with the vessel's broadcast. The hover altitude is 1 m above the highest heave seen so far.
+  In a privileged mode it reads the true deck motion, as the paper NMPC does.
+* **Landing.** The target is the first heave maximum at least ``min_descent_time`` ahead (of the
+  forecast in sensor mode), refined each sample; the landing reference is a glide path that crosses
+  the predicted crest at the peak time descending at ``landing_speed``, so contact is certain despite
+  forecast error and the impact speed is set by design.
+  A peak passed without touchdown is replaced by the next one at once, from where the quadrotor
+  is (it does not climb back to the hover altitude).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shiplanding.controllers.nmpc import SwitchedNMPC
+from shiplanding.controllers.ocp import NX, LandingOCP
+from shiplanding.controllers.switching import gamma as gamma_of
+from shiplanding.controllers.switching import steps_to_peak, xi
+from shiplanding_env import Briefing
+from shiplanding_env.briefing import as_briefing
+from shiplanding_env.observation import OBSERVATIONS, SENSORS
+
+_S = {name: SENSORS.index(name) for name in SENSORS.names}
+
+
+class VelocityDisturbanceFilter:
+    """Kalman filter on ``[v, d]``: ``v+ = v_model + Ts d / m``, ``d+ = d`` (random walk), ``y = v``.
+
+    ``v_model`` is the nominal model's velocity after one period from the previous state and input (the
+    caller computes it); the filter only corrects it. Per axis the three axes are independent 2-state
+    filters with the same covariance, so they are run together on (3,)-arrays.
+    """
+
+    def __init__(self, mass: float, sample_time: float, velocity_noise: float, force_walk: float = 0.5,
+                 velocity_walk: float = 0.05) -> None:
+        self.mass, self.ts = mass, sample_time
+        self.r = max(velocity_noise, 1e-3) ** 2
+        self.q = np.diag([velocity_walk**2 * sample_time, force_walk**2 * sample_time])
+        self.f = np.array([[1.0, sample_time / mass], [0.0, 1.0]])
+        self.reset()
+
+    def reset(self) -> None:
+        self.v = None
+        self.d = np.zeros(3)
+        self.p = np.diag([self.r, 1.0])
+
+    def update(self, measured_velocity: np.ndarray, model_velocity: np.ndarray | None) -> np.ndarray:
+        """Fold in one measurement; returns the filtered velocity (``model_velocity`` None: first sample)."""
+        if self.v is None or model_velocity is None:
+            self.v = np.array(measured_velocity, dtype=float)
+            return self.v
+        v_pred = model_velocity + self.ts * self.d / self.mass
+        p = self.f @ self.p @ self.f.T + self.q
+        gain = p[:, 0] / (p[0, 0] + self.r)
+        innovation = measured_velocity - v_pred
+        self.v = v_pred + gain[0] * innovation
+        self.d = self.d + gain[1] * innovation
+        self.p = p - np.outer(gain, p[0, :])
+        return self.v
+
+
+class RobustNMPC(SwitchedNMPC):
+    """Switched NMPC with a disturbance estimate, a tilt bound, a carrot, and a sensor-only mode.
+
+    Parameters (besides :class:`SwitchedNMPC`'s)
+    ----------
+    tilt_limit : bound on |roll| and |pitch| in the OCP, rad (35 deg).
+    carrot : largest horizontal distance of the approach reference from the quadrotor, m.
+    hover_clearance : hover altitude above the highest heave seen (sensor mode), m.
+    force_walk : random-walk intensity of the disturbance force in the filter, N / sqrt(s).
+    estimate_disturbance : False turns the disturbance estimate off (an ablation).
+    landing_speed : descent rate of the landing reference through the crest, m/s: the reference height
+        crosses the predicted crest (less ``touchdown_margin``) at the peak time, so a forecast off by a
+        few centimetres moves the touchdown by a fraction of a second, not into a hover above the deck.
+    """
+
+    def __init__(self, *args, tilt_limit: float = math.radians(35.0), carrot: float = 1.5,
+                 hover_clearance: float = 1.0, force_walk: float = 0.5, estimate_disturbance: bool = True,
+                 landing_speed: float = 0.15, **kwargs) -> None:
+        if not 0.05 <= tilt_limit <= 1.2:
+            raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
+        self.tilt_limit = tilt_limit
+        if not 0.0 <= landing_speed <= 1.0:
+            raise ValueError(f"landing_speed must be in [0, 1] m/s, got {landing_speed!r}")
+        self.landing_speed = landing_speed
+        super().__init__(*args, **kwargs)
+        if not carrot > 0:
+            raise ValueError(f"carrot must be > 0 m, got {carrot!r}")
+        if not hover_clearance > 0:
+            raise ValueError(f"hover_clearance must be > 0 m, got {hover_clearance!r}")
+        if not force_walk > 0:
+            raise ValueError(f"force_walk must be > 0 N/sqrt(s), got {force_walk!r}")
+        self.carrot, self.hover_clearance = carrot, hover_clearance
+        self.force_walk, self.estimate_disturbance = force_walk, estimate_disturbance
+        self.sensor_mode = False
+
+    def _make_ocp(self, rk4_steps: int) -> LandingOCP:
+        return LandingOCP(self.quadrotor, self.horizon, self.sample_time, rk4_steps, disturbance=True,
+                          tilt_limit=self.tilt_limit)
+
+    # --- episode -----------------------------------------------------------------------------
+    def reset(self, briefing: Briefing) -> None:
+        briefing = as_briefing(briefing)
+        if abs(briefing.control_period - self.sample_time) > 1e-12:
+            raise ValueError(f"RobustNMPC(sample_time={self.sample_time}) cannot run in an env with control "
+                             f"period {briefing.control_period} s; build it with sample_time={briefing.control_period}")
+        briefing.require_action_space(type(self).__name__, self.env_kwargs)
+        self.sensor_mode = briefing.observation == "sensors"
+        if self.sensor_mode:
+            from shiplanding.controllers.deck_predictor import DeckPredictor
+
+            sensors = briefing.sensors
+            self.scenario = None
+            self._spec = SENSORS
+            self.predictor = DeckPredictor(self.sample_time, sensors.deck_latency)
+            velocity_noise = sensors.velocity
+        else:
+            self.scenario = briefing.require_scenario(type(self).__name__)
+            self._spec = OBSERVATIONS[briefing.observation or ("paper" if self.scenario.deck.is_single_wave_float
+                                                               else "deck")]
+            self.predictor = None
+            velocity_noise = 0.0
+        self.filter = VelocityDisturbanceFilter(self.quadrotor.mass, self.sample_time, velocity_noise,
+                                                self.force_walk)
+        self._k = 0
+        self._aligned = False
+        self._target_peak: float | None = None
+        self._descent_start = None
+        self._z = None
+        self._lin = None
+        self._w_prev = np.full(4, self.ocp.w_hover)
+        self._disturbance = np.zeros(3)
+        self._yaw = None
+        self._x_prev: np.ndarray | None = None
+        self._pad_xy = np.zeros(2)  # sensor mode: the pad's horizontal position in our frame (0 at t = 0)
+        self._vessel_v: np.ndarray | None = None
+        self._deck_mean: float | None = None
+        self._highest_heave = -math.inf
+        self._reference_altitude = briefing.reference_altitude
+        self.qp_failures = 0
+        self.ipopt_failures = 0
+        self.history = []
+
+    # --- state -------------------------------------------------------------------------------
+    def state_from_observation(self, obs: np.ndarray, t: float) -> np.ndarray:
+        x = self._sensor_state(obs) if self.sensor_mode else super().state_from_observation(obs, t)
+        model_v = None
+        if self._x_prev is not None:
+            model_v = np.asarray(self.ocp.step_function(self._x_prev, self._w_prev)).ravel()[3:6]
+        measured = x[3:6].copy()
+        filtered = self.filter.update(measured, model_v)
+        if self.sensor_mode:  # the filtered velocity replaces the noisy one; privileged ones are exact
+            x[3:6] = filtered
+        if self.estimate_disturbance:
+            self._disturbance = np.clip(self.filter.d, -5.0, 5.0)
+        self._x_prev = x.copy()
+        return x
+
+    def _sensor_state(self, obs: np.ndarray) -> np.ndarray:
+        """Our inertial state from the sensor observation; updates the vessel and deck estimates."""
+        rel, own_v = obs[0:6], obs[12:15]
+        vessel_v = own_v[:2] - rel[3:5]  # the pad's horizontal velocity, measured
+        if self._vessel_v is None:
+            self._vessel_v = vessel_v.copy()
+        else:  # the vessel sails at a steady velocity; the pad's sway about it averages out
+            self._vessel_v += 0.05 * (vessel_v - self._vessel_v)
+            self._pad_xy = self._pad_xy + self.sample_time * self._vessel_v
+        self.predictor.update(float(obs[_S["deck_heave"]]), float(obs[_S["deck_heave_rate"]]),
+                              float(obs[_S["deck_roll"]]), float(obs[_S["deck_pitch"]]))
+        heave_now = float(self.predictor.forecast([0.0])[0, 0])
+        self._highest_heave = max(self._highest_heave, float(obs[_S["deck_heave"]]))
+        pad_height = float(obs[_S["altitude"]] - rel[2])
+        mean = pad_height - heave_now
+        self._deck_mean = mean if self._deck_mean is None else self._deck_mean + 0.05 * (mean - self._deck_mean)
+        yaw = float(obs[8])
+        if self._yaw is not None:
+            yaw = self._yaw + math.remainder(yaw - self._yaw, 2 * math.pi)
+        self._yaw = yaw
+        return np.array([rel[0] + self._pad_xy[0], rel[1] + self._pad_xy[1], float(obs[_S["altitude"]]),
+                         own_v[0], own_v[1], own_v[2], obs[6], obs[7], yaw, obs[9], obs[10], obs[11]], dtype=float)
+
+    # --- what the deck will do ----------------------------------------------------------------
+    def _hover_altitude(self) -> float:
+        if not self.sensor_mode:
+            return self.scenario.reference_altitude
+        return self._deck_mean + max(self._highest_heave, 0.0) + self.hover_clearance
+
+    def _pad_track(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The pad's horizontal position (2, n) and velocity (2, n) at ``times``."""
+        t = self.time
+        if self.sensor_mode:
+            lead = times - t
+            return self._pad_xy[:, None] + self._vessel_v[:, None] * lead[None, :], np.repeat(
+                self._vessel_v[:, None], len(times), axis=1)
+        deck = self.scenario.deck
+        if deck.is_single_wave_float:
+            vessel = self.scenario.vessel
+            vel = np.array(vessel.velocity)
+            return np.array(vessel.position)[:, None] + vel[:, None] * times[None, :], np.repeat(
+                vel[:, None], len(times), axis=1)
+        motions = np.array([deck.motion(time) for time in times])
+        return motions[:, 7:9].T, motions[:, 9:11].T
+
+    def _next_peak(self, after: float) -> float | None:
+        """Time of the first heave maximum at least ``after`` s from now (None: none in sight)."""
+        t = self.time
+        if not self.sensor_mode:
+            return self.scenario.deck.next_peak_time(t + after)
+        lead, _ = self.predictor.next_peak(min_lead=after, max_lead=after + 15.0)
+        return None if not math.isfinite(lead) else t + lead
+
+    def _deck_height_at(self, time: float) -> float:
+        if not self.sensor_mode:
+            return self.scenario.deck.height(time)
+        return self._deck_mean + float(self.predictor.forecast([max(time - self.time, 0.0)])[0, 0])
+
+    # --- switching ---------------------------------------------------------------------------
+    def _is_aligned(self, x: np.ndarray, t: float) -> bool:
+        xy, vxy = self._pad_track(np.array([t]))
+        return (np.hypot(*(x[:2] - xy[:, 0] - self.virtual_point)) <= self.align_position_tol
+                and abs(x[2] - self._hover_altitude()) <= self.align_height_tol
+                and np.hypot(*(x[3:5] - vxy[:, 0])) <= self.align_speed_tol and abs(x[5]) <= self.align_speed_tol)
+
+    def _switching(self, x: np.ndarray, t: float) -> tuple[int, int, int, float]:
+        if self.sensor_mode and not self.predictor.ready:
+            return 1, -1, self.horizon + 1, 1.0
+        if not self._aligned and self._is_aligned(x, t):
+            self._aligned = True
+        if not self._aligned:
+            return 1, -1, self.horizon + 1, 1.0
+        if self._target_peak is None or t > self._target_peak + 0.5 * self.sample_time:
+            # the first peak (or the next one, after a miss): far enough ahead to descend to it
+            after = self.min_descent_time if self._target_peak is None else self.sample_time
+            self._target_peak = self._next_peak(after)
+        elif self.sensor_mode:  # refine the target as the forecast sharpens
+            refined = self._next_peak(max(self._target_peak - t - 0.4, 0.0))
+            if refined is not None and abs(refined - self._target_peak) < 0.6:
+                self._target_peak = refined
+        if self._target_peak is None:
+            return 1, -1, self.horizon + 1, 1.0
+        n_max = steps_to_peak(max(self._target_peak - t, 0.0), self.sample_time)
+        g = gamma_of(self.horizon, n_max)
+        return (2 if g >= 0 else 1), g, n_max, xi(g)
+
+    def _references(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        times = t + self.sample_time * np.arange(self.horizon + 1)
+        xy, vxy = self._pad_track(times)
+        ref_b = np.zeros((NX, self.horizon + 1))
+        ref_b[0:2] = xy + self.virtual_point[:, None]
+        ref_b[3:5] = vxy
+        ref_b[2] = self._hover_altitude()
+        x = self._x_prev
+        if not self._aligned and x is not None:  # the carrot: a reference at most `carrot` metres away
+            offset = ref_b[0:2, 0] - x[:2]
+            distance = float(np.hypot(*offset))
+            if distance > self.carrot:
+                ref_b[0:2] -= (offset * (1.0 - self.carrot / distance))[:, None]
+        ref_a = ref_b.copy()
+        peak = self._target_peak
+        if peak is not None:  # a glide path through the crest at the peak time, descending at landing_speed
+            crest = self._deck_height_at(peak) + self.quadrotor.gear_height - self.touchdown_margin
+            ref_a[2] = crest - self.landing_speed * (times - peak)
+            ref_a[5] = -self.landing_speed
+        return ref_b, ref_a
+
+    def diagnostics(self) -> dict:
+        out = super().diagnostics()
+        out["disturbance_force"] = [float(v) for v in self._disturbance]
+        return out
+
+
+__all__ = ["RobustNMPC", "VelocityDisturbanceFilter"]
