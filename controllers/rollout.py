@@ -34,16 +34,20 @@ class Episode:
         return self.info.get("termination_reason", "time_limit")
 
 
-def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None = None) -> Episode:
+def run_episode(controller: Controller, scenario: Scenario, env: gym.Env | None = None,
+                env_kwargs: dict | None = None, seed: int | None = None) -> Episode:
     """Roll ``controller`` out on ``scenario`` in ShipLanding-v0 until it ends.
 
     Without ``env``, the env is made with the scenario's world (:func:`shiplanding_env.world_kwargs`:
-    the deck observation and relative-tilt success on a rolling deck) and the controller's
-    ``env_kwargs`` (the PPO agent's action mode). The controller is reset with the env's briefing.
+    the deck observation and relative-tilt success on a rolling deck), then ``env_kwargs`` (a
+    condition: sensors, disturbances) and the controller's ``env_kwargs`` (the PPO agent's action
+    mode). ``seed`` seeds the env's reset (its disturbance and sensor streams; the scenario is given).
+    The controller is reset with the env's briefing.
     """
     own_env = env is None
-    env = env or gym.make("ShipLanding-v0", **{**world_kwargs(scenario), **controller.env_kwargs})
-    obs, _ = env.reset(options={"scenario": scenario})
+    env = env or gym.make("ShipLanding-v0", **{**world_kwargs(scenario), **(env_kwargs or {}),
+                                               **controller.env_kwargs})
+    obs, _ = env.reset(seed=seed, options={"scenario": scenario})
     raw = env.unwrapped
     controller.reset(raw.briefing())
     times, states, decks, actions, rewards = [raw.time], [raw.state.copy()], [scenario.deck.height(raw.time)], [], []

@@ -17,6 +17,8 @@ EXAMPLES = """examples:
   shiplanding-evaluate --controllers nmpc,ppo --suite random --episodes 200 --jobs 2
   shiplanding-evaluate --out results/paper --save-trajectories
   shiplanding-evaluate --out results/paper --resume      # finish an interrupted run
+  shiplanding-evaluate --controllers nmpc,robust-nmpc --condition mass+15   # the world differs from the model
+  shiplanding-evaluate --controllers robust-nmpc --suite sea-state-3 --condition sensors
 
 Writes DIR/episodes.csv (one row per episode), DIR/timings.csv, DIR/summary.json,
 DIR/report.md and PNG figures. Every controller sees the same list of scenarios.
@@ -26,6 +28,7 @@ DEFAULT_CONTROLLERS = "nmpc,ppo,naive"
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from shiplanding.evaluate.conditions import CONDITIONS
     from shiplanding.evaluate.suites import SUITES
 
     parser = argparse.ArgumentParser(prog="shiplanding-evaluate", description=__doc__, epilog=EXAMPLES,
@@ -36,6 +39,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="episodes per controller (default: %(default)s)")
     parser.add_argument("--seed", type=bounded_int(0, MAX_SEED), default=0, help="suite seed (default: %(default)s)")
     parser.add_argument("--suite", default="paper", help=f"one of {', '.join(sorted(SUITES))} (default: %(default)s)")
+    parser.add_argument("--condition", default="privileged",
+                        help=f"one of {', '.join(sorted(CONDITIONS))}: what the world adds to the suite "
+                             "(sensors only, wind, mismatch, noise; default: %(default)s)")
     parser.add_argument("--jobs", type=bounded_int(1, MAX_JOBS), default=min(2, os.cpu_count() or 1),
                         help="worker processes (default: %(default)s)")
     parser.add_argument("--out", type=Path, default=Path("results"), help="output folder (default: %(default)s)")
@@ -48,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
 def validate(args, parser) -> list[str]:
     """Check every flag before any work starts; returns the controller names."""
     from shiplanding import controllers
+    from shiplanding.evaluate.conditions import CONDITIONS
     from shiplanding.evaluate.suites import SUITES
 
     names = [n.strip() for n in args.controllers.split(",") if n.strip()]
@@ -60,23 +67,27 @@ def validate(args, parser) -> list[str]:
         parser.error(f"--controllers lists a name twice: {args.controllers!r}")
     if args.suite not in SUITES:
         parser.error(f"unknown suite {args.suite!r}; expected one of {sorted(SUITES)}")
-    _check_controllers_fit_the_suite(names, args.suite, parser)
-    _check_out(args, parser, {"controllers": names, "suite": args.suite, "episodes": args.episodes,
-                              "seed": args.seed})
+    if args.condition not in CONDITIONS:
+        parser.error(f"unknown condition {args.condition!r}; expected one of {sorted(CONDITIONS)}")
+    _check_controllers_fit_the_suite(names, args.suite, args.condition, parser)
+    _check_out(args, parser, {"controllers": names, "suite": args.suite, "condition": args.condition,
+                              "episodes": args.episodes, "seed": args.seed})
     return names
 
 
-def _check_controllers_fit_the_suite(names: list[str], suite: str, parser) -> None:
-    """A suite of another world than the paper's (a rolling deck, the deck observation) is refused for a
-    controller that cannot run there (the paper's PPO agent reads the paper observation), before any work."""
+def _check_controllers_fit_the_suite(names: list[str], suite: str, condition: str, parser) -> None:
+    """A suite or condition of another world than the paper's (a rolling deck, the deck or sensor
+    observation) is refused for a controller that cannot run there (the paper's PPO agent reads the paper
+    observation; the paper NMPC needs the true sea), before any work."""
     import gymnasium as gym
 
     from shiplanding import controllers
+    from shiplanding.evaluate.conditions import condition_kwargs
     from shiplanding.evaluate.suites import make_suite
     from shiplanding_env import world_kwargs
 
     scenario = make_suite(suite, 1, 0)[0]
-    kwargs = world_kwargs(scenario)
+    kwargs = {**world_kwargs(scenario), **condition_kwargs(condition, world_kwargs(scenario))}
     if not kwargs:
         return
     for name in names:
@@ -86,7 +97,7 @@ def _check_controllers_fit_the_suite(names: list[str], suite: str, parser) -> No
         try:
             controller.reset(env.unwrapped.briefing())
         except ValueError as err:
-            parser.error(f"controller {name!r} cannot run on suite {suite!r}: {err}")
+            parser.error(f"controller {name!r} cannot run on suite {suite!r} under condition {condition!r}: {err}")
         finally:
             env.close()
 
@@ -103,6 +114,7 @@ def _check_out(args, parser, flags: dict) -> None:
     if run_file.is_file():
         try:
             previous = json.loads(run_file.read_text())
+            previous = {"condition": "privileged", **previous}  # runs from before conditions existed
             previous_flags = {k: previous[k] for k in flags}
         except (OSError, ValueError, KeyError, TypeError) as err:
             parser.error(f"{run_file} is not a run.json of shiplanding-evaluate ({err}); choose another --out")
@@ -139,20 +151,22 @@ def main(argv=None) -> int:
     from shiplanding import controllers
     from shiplanding.controllers.rollout import run_episode
     from shiplanding.evaluate import report
+    from shiplanding.evaluate.conditions import condition_kwargs, episode_seed
     from shiplanding.evaluate.runner import Task, read_rows, run
     from shiplanding.evaluate.suites import make_suite
+    from shiplanding_env import world_kwargs
 
     command = "shiplanding-evaluate " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
-    run_info = {"controllers": names, "suite": args.suite, "episodes": args.episodes, "seed": args.seed,
-                "command": command.strip()}
+    run_info = {"controllers": names, "suite": args.suite, "condition": args.condition, "episodes": args.episodes,
+                "seed": args.seed, "command": command.strip()}
     _write_atomically(args.out / "run.json", json.dumps(run_info, indent=2))
     scenarios = make_suite(args.suite, args.episodes, args.seed)
     trajectory_dir = None
     if args.save_trajectories:
         trajectory_dir = args.out / "trajectories"
         trajectory_dir.mkdir(exist_ok=True)
-    tasks = [Task(name, args.suite, args.seed, i, s, str(trajectory_dir) if trajectory_dir else None)
-             for name in names for i, s in enumerate(scenarios)]
+    tasks = [Task(name, args.suite, args.seed, i, s, str(trajectory_dir) if trajectory_dir else None,
+                  args.condition) for name in names for i, s in enumerate(scenarios)]
     try:
         run(tasks, args.out, args.jobs, progress=not args.no_progress)
     except KeyboardInterrupt:
@@ -163,12 +177,15 @@ def main(argv=None) -> int:
     rows = read_rows(args.out / "episodes.csv")
     summary = report.summarise(rows, names)
     figures = [report.plot_distributions(rows, names, args.out)]
-    examples = {name: run_episode(controllers.make(name), scenarios[0]) for name in names}
+    example_kwargs = condition_kwargs(args.condition, world_kwargs(scenarios[0]))
+    examples = {name: run_episode(controllers.make(name), scenarios[0], env_kwargs=example_kwargs,
+                                  seed=episode_seed(args.seed, 0)) for name in names}
     figures.append(report.plot_example_trajectories(examples, scenarios[0], args.out))
     if args.suite == "random":
         figures.append(report.plot_success_by_parameter(rows, names, args.out))
     path = report.write_report(args.out, summary, run_info, figures)
-    print(f"suite {args.suite!r}, {args.episodes} episodes per controller, seed {args.seed}")
+    print(f"suite {args.suite!r}, condition {args.condition!r}, {args.episodes} episodes per controller, "
+          f"seed {args.seed}")
     print(report.format_table(summary))
     print(f"report: {path}")
     return 0

@@ -8,7 +8,8 @@ from run to run.
 
 ``episodes.csv`` columns (SI units; landing figures empty when the deck was not touched):
 
-* ``controller``, ``suite``, ``seed`` (suite seed), ``episode`` (index in the suite);
+* ``controller``, ``suite``, ``condition`` (:mod:`shiplanding.evaluate.conditions`), ``seed`` (suite
+  seed), ``episode`` (index in the suite);
 * ``termination_reason`` (touchdown, water, arena, speed, tilt, spin, time_limit),
   ``success``, ``touched_deck``, ``on_pad``;
 * ``peak_time_error`` [s], ``peak_height_error`` [m], ``impact_velocity`` [m/s, signed,
@@ -50,17 +51,18 @@ from pathlib import Path
 
 import numpy as np
 
+from shiplanding.evaluate.conditions import condition_kwargs, episode_seed
 from shiplanding.evaluate.metrics import LANDING_FIGURES, episode_figures
 from shiplanding.evaluate.suites import scenario_parameters
-from shiplanding_env import Scenario
+from shiplanding_env import Scenario, world_kwargs
 
 SCENARIO_COLUMNS = tuple(Scenario().describe())
 EPISODE_COLUMNS = (
-    "controller", "suite", "seed", "episode", "termination_reason", "success", "touched_deck", "on_pad",
+    "controller", "suite", "condition", "seed", "episode", "termination_reason", "success", "touched_deck", "on_pad",
     *LANDING_FIGURES, "time_to_land", "control_effort", "steps", "qp_failures", "ipopt_failures",
     *SCENARIO_COLUMNS,
 )
-_TEXT_COLUMNS = {"controller", "suite", "termination_reason", "deck_model"}
+_TEXT_COLUMNS = {"controller", "suite", "condition", "termination_reason", "deck_model"}
 _BOOL_COLUMNS = {"success", "touched_deck", "on_pad"}
 _INT_COLUMNS = {"seed", "episode", "steps", "qp_failures", "ipopt_failures", "components"}
 TIMING_COLUMNS = ("controller", "episode", "episode_wall_s", "solve_median_ms", "solve_max_ms",
@@ -77,6 +79,7 @@ class Task:
     episode: int
     scenario: Scenario
     trajectory_dir: str | None
+    condition: str = "privileged"
 
 
 _CONTROLLERS: dict = {}
@@ -152,14 +155,16 @@ def run_task(task: Task) -> tuple[dict, dict]:
     controller = _CONTROLLERS[task.controller]
     scenario = task.scenario
     start = time.perf_counter()
-    episode = run_episode(controller, scenario)
+    episode = run_episode(controller, scenario, env_kwargs=condition_kwargs(task.condition, world_kwargs(scenario)),
+                          seed=episode_seed(task.seed, task.episode))
     if _interrupted.is_set():
         raise KeyboardInterrupt
     wall = time.perf_counter() - start
     from shiplanding_env import QuadrotorParams
 
     diagnostics = episode.diagnostics
-    row = {"controller": task.controller, "suite": task.suite, "seed": task.seed, "episode": task.episode,
+    row = {"controller": task.controller, "suite": task.suite, "condition": task.condition, "seed": task.seed,
+           "episode": task.episode,
            **episode_figures(episode, QuadrotorParams()),
            "qp_failures": int(diagnostics.get("qp_failures", 0)),
            "ipopt_failures": int(diagnostics.get("ipopt_failures", 0)),

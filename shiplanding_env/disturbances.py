@@ -161,6 +161,27 @@ class AirframeMismatch(Disturbance):
         return self._drawn[index]
 
 
+class FixedAirframe(Disturbance):
+    """One known airframe deviation in every episode (``mass=0.15``: 15 % heavier than the nominal model)."""
+
+    def __init__(self, mass: float = 0.0, inertia: float = 0.0, thrust: float = 0.0, torque: float = 0.0,
+                 rotor_time_constant: float = 0.0) -> None:
+        values = (mass, inertia, thrust, torque)
+        for name, value in zip(AIRFRAME_DEVIATIONS, values):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not -0.5 <= value <= 0.5:
+                raise ValueError(f"FixedAirframe.{name} must be a relative deviation in [-0.5, 0.5], got {value!r}")
+        if not (isinstance(rotor_time_constant, (int, float)) and 0.0 <= rotor_time_constant <= 0.2):
+            raise ValueError(f"FixedAirframe.rotor_time_constant must be in [0, 0.2] s, got {rotor_time_constant!r}")
+        self.deviations = (*map(float, values), float(rotor_time_constant))
+
+    def __repr__(self) -> str:
+        names = (*AIRFRAME_DEVIATIONS, "rotor_time_constant")
+        return "FixedAirframe(" + ", ".join(f"{n}={v}" for n, v in zip(names, self.deviations) if v) + ")"
+
+    def airframe(self, index):
+        return self.deviations
+
+
 def airframe_deviations(disturbance: Disturbance, index: int) -> np.ndarray:
     """The world's airframe slots for env ``index`` (zeros: nominal), checked to describe a real quadrotor."""
     drawn = disturbance.airframe(index)
@@ -179,5 +200,5 @@ def disturbance_rng(env_rng: np.random.Generator) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(child))
 
 
-__all__ = ["AIRFRAME_DEVIATIONS", "AirframeMismatch", "ConstantWind", "Disturbance", "Disturbances",
+__all__ = ["AIRFRAME_DEVIATIONS", "AirframeMismatch", "ConstantWind", "Disturbance", "Disturbances", "FixedAirframe",
            "ObservationNoise", "WRENCH_SIZE", "airframe_deviations", "disturbance_rng"]
