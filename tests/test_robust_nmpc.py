@@ -1,0 +1,108 @@
+"""The robust NMPC: offset-free under mismatch and wind, tilt-bounded from far starts, one-period go-arounds,
+and landing on sensors only."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from shiplanding import controllers
+from shiplanding.controllers.robust_nmpc import RobustNMPC, VelocityDisturbanceFilter
+from shiplanding.controllers.rollout import run_episode
+from shiplanding.evaluate.envelope import with_factor
+from shiplanding.evaluate.suites import make_suite
+from shiplanding_env.disturbances import ConstantWind, FixedAirframe
+
+
+@pytest.fixture(scope="module")
+def robust():
+    return controllers.make("robust-nmpc")
+
+
+@pytest.fixture(scope="module")
+def paper_nmpc():
+    return controllers.make("nmpc")
+
+
+@pytest.fixture(scope="module")
+def suite():
+    return make_suite("paper", 3, 10_000)
+
+
+def _run(controller, scenario, **env_kwargs):
+    return run_episode(controller, scenario, env=gym.make("ShipLanding-v0", **env_kwargs), seed=0)
+
+
+def test_the_filter_finds_a_constant_force_from_velocities():
+    rng = np.random.default_rng(0)
+    mass, ts, force = 1.0, 0.1, np.array([0.5, -0.3, 1.2])
+    f = VelocityDisturbanceFilter(mass, ts, velocity_noise=0.05)
+    v = np.zeros(3)
+    f.update(v, None)
+    for _ in range(60):  # 6 s: the model predicts no change, the force accelerates the quadrotor
+        model_v = v.copy()
+        v = v + ts * force / mass
+        f.update(v + rng.normal(0, 0.05, 3), model_v)
+    np.testing.assert_allclose(f.d, force, atol=0.15)
+
+
+@pytest.mark.parametrize("condition", [{"disturbance": FixedAirframe(mass=0.15)},
+                                       {"disturbance": FixedAirframe(mass=-0.15)},
+                                       {"disturbance": ConstantWind((0.5, 0.0, 0.0))}],
+                         ids=["mass+15", "mass-15", "wind-0.5N"])
+def test_lands_where_the_world_differs_from_its_model(robust, paper_nmpc, suite, condition):
+    robust_landings = [_run(robust, s, **condition).landing for s in suite]
+    assert all(landing is not None and landing.success for landing in robust_landings)
+    assert np.median([abs(landing.impact_velocity) for landing in robust_landings]) <= 0.4
+    # the paper NMPC, told the same nominal model, fails these (the issue's measured table)
+    assert not any((e.landing is not None and e.landing.success) for e in (_run(paper_nmpc, s, **condition)
+                                                                           for s in suite))
+
+
+def test_the_disturbance_estimate_is_the_force_the_world_adds(robust, suite):
+    episode = _run(robust, suite[0], disturbance=ConstantWind((0.5, 0.0, 0.0)))
+    force = np.array(episode.diagnostics["disturbance_force"])
+    np.testing.assert_allclose(force, [0.5, 0.0, 0.0], atol=0.12)
+
+
+def test_far_starts_stay_inside_the_tilt_bound(robust, suite):
+    for scenario in suite[:2]:
+        episode = run_episode(robust, with_factor(scenario, "start distance [m]", 8.0))
+        assert episode.landing is not None and episode.landing.success
+        assert np.degrees(np.abs(episode.states[:, 6:8]).max()) <= 40.0
+
+
+def test_the_paper_episode_the_old_nmpc_misses_lands_on_the_peak_it_targets(robust, paper_nmpc):
+    scenario = make_suite("paper", 1, 0)[0]  # the README's trajectory figure: the paper NMPC lands at 7.05 s
+    old = run_episode(paper_nmpc, scenario)
+    targets = []
+    switching = robust._switching
+
+    def recording(x, t):
+        out = switching(x, t)
+        targets.append(robust._target_peak)
+        return out
+
+    robust._switching = recording
+    try:
+        new = run_episode(robust, scenario)
+    finally:
+        del robust._switching
+    assert old.landing.success and old.times[-1] > 6.5
+    chosen = sorted({t for t in targets if t is not None})
+    assert len(chosen) == 1  # committed once, never replaced: no missed peak
+    assert new.landing.success and abs(new.times[-1] - chosen[0]) < 0.1
+    assert new.times[-1] < old.times[-1] - 1.5
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(ValueError, match="tilt_limit"):
+        RobustNMPC(tilt_limit=2.0)
+    with pytest.raises(ValueError, match="carrot"):
+        RobustNMPC(carrot=0.0)
+    with pytest.raises(ValueError, match="landing_speed"):
+        RobustNMPC(landing_speed=-0.1)
+    assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
