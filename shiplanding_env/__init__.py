@@ -17,12 +17,14 @@ from shiplanding_env.reward import RewardWeights
 from shiplanding_env.samplers import ScenarioSampler, UniformScenarioSampler, make_sampler, sample_paper_scenario
 from shiplanding_env.scenario import Scenario, StartState
 from shiplanding_env.sea import DeckMotion, MonochromaticWave, PointFloatDeck, Sea, Vessel, WaveComponents
+from shiplanding_env.sensors import SensorModel
 
 __all__ = [
     "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
     "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
     "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
-    "sample_paper_scenario", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs", "sensor_world",
+    "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs",
+    "sensor_world",
 ]
 __version__ = "0.1.0"
 

@@ -154,7 +154,8 @@ _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wav
     gymnasium.make("ShipLanding-v0", render_mode=None, control_period=0.1, substeps=5,
                    quadrotor=QuadrotorParams(), thresholds=SuccessThresholds(),
                    scenario_sampler="paper-distribution", normalize_actions=False,
-                   action_mode="torques", reward_weights=RewardWeights(), disturbance=None)
+                   action_mode="torques", reward_weights=RewardWeights(), disturbance=None,
+                   observation="paper", sensors=None)
     ```
 
     * ``control_period``: seconds between actions (0.1 s, the paper's Ts).
@@ -172,7 +173,12 @@ _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wav
     * ``observation``: ``"paper"`` (the table above) or ``"deck"``
       (``shiplanding_env.observation.PRIVILEGED_DECK``, 23 floats: relative to the moving pad, the
       true deck heave, roll, pitch and their rates, the true next heave maximum, Hs and Tp; the
-      observation of the ``ShipLanding-SeaState`` ids).
+      observation of the ``ShipLanding-SeaState`` ids) or ``"sensors"``
+      (``shiplanding_env.observation.SENSORS``, 21 floats: what the quadrotor's sensors and the
+      vessel's late motion broadcast tell, with noise and bias; the ``-Sensors`` ids; the briefing
+      then withholds the sea, see ``docs/sensors.md``).
+    * ``sensors``: the :class:`~shiplanding_env.sensors.SensorModel` (noise, bias, latency) of the
+      ``"sensors"`` observation (default ``SensorModel()``).
 
     ## Version History
 

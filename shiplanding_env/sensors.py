@@ -29,6 +29,7 @@ env's seed), so sensors never shift the scenario or the disturbance streams.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
@@ -62,8 +63,10 @@ class SensorModel:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+            if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value)
+                    or value < 0):
                 raise ValueError(f"SensorModel.{f.name} must be a finite number >= 0, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
         if self.deck_latency > MAX_LATENCY:
             raise ValueError(f"SensorModel.deck_latency must be in [0, {MAX_LATENCY}] s, got {self.deck_latency!r}")
 
@@ -74,7 +77,7 @@ class SensorModel:
 
     def scaled(self, factor: float) -> SensorModel:
         """Every noise and bias level times ``factor`` (the latency unchanged)."""
-        if not (isinstance(factor, (int, float)) and math.isfinite(factor) and factor >= 0):
+        if isinstance(factor, bool) or not (isinstance(factor, numbers.Real) and math.isfinite(factor) and factor >= 0):
             raise ValueError(f"SensorModel.scaled factor must be a finite number >= 0, got {factor!r}")
         values = {k: v * factor for k, v in asdict(self).items() if k != "deck_latency"}
         return SensorModel(**values, deck_latency=self.deck_latency)

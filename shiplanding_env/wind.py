@@ -29,6 +29,7 @@ relative to the ground): the controller knows the latter, not the wind.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 from scipy import signal
@@ -69,16 +70,28 @@ def dryden_psd(omega, sigma: float, scale: float, airspeed: float, longitudinal:
 
 
 def forming_filter(sigma: float, scale: float, airspeed: float, longitudinal: bool, step: float = GUST_STEP):
-    """Discrete ``(b, a)`` whose output, for unit-variance white noise sampled every ``step``, has the
-    Dryden PSD: ``|H(j omega)|^2 = pi Phi(omega) / step`` (the noise's one-sided PSD is ``step / pi``)."""
+    """Discrete ``(b, a)`` of the Dryden forming filter for unit-variance white noise sampled every ``step``.
+
+    The continuous filter has ``|H(j omega)|^2 = pi Phi(omega) / step`` (the noise's one-sided PSD is
+    ``step / pi``): ``H_u = sigma sqrt(2 T / step) / (1 + T s)`` and ``H_v = H_w = sigma sqrt(T / step)
+    (1 + sqrt(3) T s) / (1 + T s)^2`` with ``T = L / V``. Its bilinear transform ``s = 2 (z - 1) / (step (z + 1))``
+    is written in closed form, then the gain is set so that the discrete output's variance (the sum of the
+    squared impulse response) is exactly ``sigma^2``: the bilinear map warps frequencies near Nyquist and
+    would otherwise lose up to 15 % of the vertical gusts' standard deviation in a 30 m/s wind.
+    """
     t = scale / airspeed
-    if longitudinal:
-        num, den = [sigma * math.sqrt(2.0 * t / step)], [t, 1.0]
-    else:
-        gain = sigma * math.sqrt(t / step)
-        num, den = [gain * math.sqrt(3.0) * t, gain], [t * t, 2.0 * t, 1.0]
-    b, a, _ = signal.cont2discrete((num, den), step, method="bilinear")
-    return np.ravel(b), np.ravel(a)
+    c = 2.0 * t / step
+    if longitudinal:  # (z + 1) / ((c + 1) z + (1 - c))
+        b, a = np.array([1.0, 1.0]), np.array([c + 1.0, 1.0 - c])
+    else:  # (z + 1)((sqrt3 c + 1) z + (1 - sqrt3 c)) / ((c + 1) z + (1 - c))^2
+        p, q = math.sqrt(3.0) * c + 1.0, 1.0 - math.sqrt(3.0) * c
+        b = np.array([p, p + q, q])
+        a = np.array([(c + 1.0) ** 2, 2.0 * (c + 1.0) * (1.0 - c), (1.0 - c) ** 2])
+    b, a = b / a[0], a / a[0]
+    impulse = np.zeros(int(40.0 * max(t, step) / step) + 64)
+    impulse[0] = 1.0
+    variance = float(np.sum(signal.lfilter(b, a, impulse) ** 2))
+    return b * (sigma / math.sqrt(variance)), a
 
 
 class DrydenGust:
@@ -118,10 +131,21 @@ def drag_force(relative_air_velocity, cda, density: float = AIR_DENSITY) -> np.n
     return -0.5 * density * np.asarray(cda) * np.linalg.norm(v) * v
 
 
+def _is_number(value) -> bool:
+    """A real number (numpy's included), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
 def _range(name: str, value, low: float, high: float, unit: str) -> tuple[float, float]:
     """A ``(lo, hi)`` range (or one number for both) inside [low, high]."""
     try:
-        lo, hi = (float(value), float(value)) if isinstance(value, (int, float)) else (float(v) for v in value)
+        if _is_number(value):
+            lo = hi = float(value)
+        else:
+            lo, hi = value
+            if not (_is_number(lo) and _is_number(hi)):
+                raise TypeError
+            lo, hi = float(lo), float(hi)
     except (TypeError, ValueError):
         raise ValueError(f"DrydenWind.{name} must be a number or (low, high) in {unit}, got {value!r}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and low <= lo <= hi <= high):
@@ -144,15 +168,21 @@ class DrydenWind(Disturbance):
     def __init__(self, mean_speed=(0.0, 5.0), direction: float | None = None, turbulence: bool = True,
                  altitude: float = 3.0, cda=(0.04, 0.04, 0.08)) -> None:
         self.mean_speed = _range("mean_speed", mean_speed, 0.0, MAX_WIND, "m/s")
-        if direction is not None and not (isinstance(direction, (int, float)) and math.isfinite(direction)):
+        if direction is not None and not (_is_number(direction) and math.isfinite(direction)):
             raise ValueError(f"DrydenWind.direction must be a finite angle in rad or None, got {direction!r}")
         if not isinstance(turbulence, bool):
             raise ValueError(f"DrydenWind.turbulence must be True or False, got {turbulence!r}")
-        if not (isinstance(altitude, (int, float)) and math.isfinite(altitude) and 0.0 < altitude <= 300.0):
+        if not (_is_number(altitude) and math.isfinite(altitude) and 0.0 < altitude <= 300.0):
             raise ValueError(f"DrydenWind.altitude must be in (0, 300] m, got {altitude!r}")
-        cda = tuple(float(v) for v in np.atleast_1d(cda))
-        if len(cda) != 3 or not all(math.isfinite(v) and 0.0 <= v <= 1.0 for v in cda):
+        try:
+            areas = tuple(float(v) for v in np.asarray(cda, dtype=np.float64).ravel())
+            shape_ok = np.ndim(cda) == 1
+        except (TypeError, ValueError):
+            areas, shape_ok = (), False
+        if not shape_ok or len(areas) != 3 or not all(math.isfinite(v) and 0.0 <= v <= 1.0 for v in areas):
             raise ValueError(f"DrydenWind.cda must be 3 drag areas in [0, 1] m^2, got {cda!r}")
+        cda = areas
+        direction = None if direction is None else float(direction)
         self.direction, self.turbulence, self.altitude, self.cda = direction, turbulence, float(altitude), cda
         self._episodes: dict[int, tuple[np.ndarray, np.ndarray, DrydenGust | None]] = {}
 
