@@ -3,9 +3,9 @@
 It keeps the paper's two stages, costs and RTI solver (:class:`~shiplanding.controllers.nmpc.SwitchedNMPC`)
 and adds what the paper's model-exact setting did not need:
 
-* **Offset-free tracking.** A Kalman filter on ``[v (3), d (3)]`` (the quadrotor's inertial velocity and a
-  constant world-frame force, a random walk) predicts the velocity with the nominal model over each
-  period and corrects with the measured velocity. The prediction model of the OCP adds ``d``, so a
+* **Offset-free tracking.** A Kalman filter on ``[p, v, d]`` per axis (the quadrotor's inertial position
+  and velocity and a world-frame force, a random walk) predicts with the nominal model over each period
+  and corrects with the measured position and velocity. The prediction model of the OCP adds ``d``, so a
   steady wind, a wrong mass (a vertical force at hover) or an attitude bias (a horizontal one) leave no
   steady offset: the cause of the paper NMPC's 0.15 m offsets and hovering above the alignment gate.
 * **A tilt bound** on |roll| and |pitch| of every predicted state (35 deg by default, HPIPM box
@@ -41,40 +41,48 @@ from shiplanding_env.observation import OBSERVATIONS, SENSORS
 _S = {name: SENSORS.index(name) for name in SENSORS.names}
 
 
-class VelocityDisturbanceFilter:
-    """Kalman filter on ``[v, d]``: ``v+ = v_model + Ts d / m``, ``d+ = d`` (random walk), ``y = v``.
+class TranslationFilter:
+    """Kalman filter on the translational state and a force: per axis ``[p, v, d]``, measured ``[p, v]``.
 
-    ``v_model`` is the nominal model's velocity after one period from the previous state and input (the
-    caller computes it); the filter only corrects it. Per axis the three axes are independent 2-state
-    filters with the same covariance, so they are run together on (3,)-arrays.
+    Prediction over one period: the nominal model's position and velocity after the period from the previous
+    estimate and input (``p_model``, ``v_model``, the caller computes them), plus what the force adds,
+    ``Ts^2 d / 2m`` and ``Ts d / m``; ``d`` is a random walk. The three axes are independent filters with
+    the same covariance, run together on (3,)-arrays.
     """
 
-    def __init__(self, mass: float, sample_time: float, velocity_noise: float, force_walk: float = 0.5,
-                 velocity_walk: float = 0.05) -> None:
-        self.mass, self.ts = mass, sample_time
-        self.r = max(velocity_noise, 1e-3) ** 2
-        self.q = np.diag([velocity_walk**2 * sample_time, force_walk**2 * sample_time])
-        self.f = np.array([[1.0, sample_time / mass], [0.0, 1.0]])
+    def __init__(self, mass: float, sample_time: float, position_noise: float, velocity_noise: float,
+                 force_walk: float = 0.5, acceleration_walk: float = 0.5) -> None:
+        ts = sample_time
+        self.mass, self.ts = mass, ts
+        self.f = np.array([[1.0, ts, 0.5 * ts * ts / mass], [0.0, 1.0, ts / mass], [0.0, 0.0, 1.0]])
+        q = acceleration_walk**2  # white acceleration noise (model error), then the force's random walk
+        self.q = np.array([[ts**3 / 3, ts**2 / 2, 0.0], [ts**2 / 2, ts, 0.0], [0.0, 0.0, 0.0]]) * q
+        self.q[2, 2] = force_walk**2 * ts
+        self.r = np.diag([max(position_noise, 1e-3) ** 2, max(velocity_noise, 1e-3) ** 2])
         self.reset()
 
     def reset(self) -> None:
-        self.v = None
+        self.p = self.v = None
         self.d = np.zeros(3)
-        self.p = np.diag([self.r, 1.0])
+        self.cov = np.diag([self.r[0, 0], self.r[1, 1], 1.0])
 
-    def update(self, measured_velocity: np.ndarray, model_velocity: np.ndarray | None) -> np.ndarray:
-        """Fold in one measurement; returns the filtered velocity (``model_velocity`` None: first sample)."""
-        if self.v is None or model_velocity is None:
-            self.v = np.array(measured_velocity, dtype=float)
-            return self.v
-        v_pred = model_velocity + self.ts * self.d / self.mass
-        p = self.f @ self.p @ self.f.T + self.q
-        gain = p[:, 0] / (p[0, 0] + self.r)
-        innovation = measured_velocity - v_pred
-        self.v = v_pred + gain[0] * innovation
-        self.d = self.d + gain[1] * innovation
-        self.p = p - np.outer(gain, p[0, :])
-        return self.v
+    def update(self, position: np.ndarray, velocity: np.ndarray, model_position: np.ndarray | None,
+               model_velocity: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Fold in one measurement; returns the filtered (position, velocity) (no model yet: the measurement)."""
+        if self.p is None or model_position is None:
+            self.p, self.v = np.array(position, dtype=float), np.array(velocity, dtype=float)
+            return self.p, self.v
+        ts, m = self.ts, self.mass
+        p_pred = model_position + 0.5 * ts * ts * self.d / m
+        v_pred = model_velocity + ts * self.d / m
+        cov = self.f @ self.cov @ self.f.T + self.q
+        s = cov[:2, :2] + self.r
+        gain = cov[:, :2] @ np.linalg.inv(s)  # (3, 2), the same for the three axes
+        innovation = np.stack([position - p_pred, velocity - v_pred])  # (2, 3)
+        correction = gain @ innovation  # (3, 3): rows p, v, d; columns axes
+        self.p, self.v, self.d = p_pred + correction[0], v_pred + correction[1], self.d + correction[2]
+        self.cov = (np.eye(3) - gain @ np.eye(3)[:2]) @ cov
+        return self.p, self.v
 
 
 class RobustNMPC(SwitchedNMPC):
@@ -86,6 +94,8 @@ class RobustNMPC(SwitchedNMPC):
     carrot : largest horizontal distance of the approach reference from the quadrotor, m.
     hover_clearance : hover altitude above the highest heave seen (sensor mode), m.
     force_walk : random-walk intensity of the disturbance force in the filter, N / sqrt(s).
+    model_error : white-acceleration intensity of the filter's model error, m/s^2 / sqrt(Hz): how far it
+        trusts the nominal model's one-period prediction against the measurements.
     estimate_disturbance : False turns the disturbance estimate off (an ablation).
     landing_speed : descent rate of the landing reference through the crest, m/s: the reference height
         crosses the predicted crest (less ``touchdown_margin``) at the peak time, so a forecast off by a
@@ -94,7 +104,7 @@ class RobustNMPC(SwitchedNMPC):
 
     def __init__(self, *args, tilt_limit: float = math.radians(35.0), carrot: float = 1.5,
                  hover_clearance: float = 1.0, force_walk: float = 0.5, estimate_disturbance: bool = True,
-                 landing_speed: float = 0.15, **kwargs) -> None:
+                 landing_speed: float = 0.15, model_error: float = 0.5, **kwargs) -> None:
         if not 0.05 <= tilt_limit <= 1.2:
             raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
         self.tilt_limit = tilt_limit
@@ -109,7 +119,10 @@ class RobustNMPC(SwitchedNMPC):
         if not force_walk > 0:
             raise ValueError(f"force_walk must be > 0 N/sqrt(s), got {force_walk!r}")
         self.carrot, self.hover_clearance = carrot, hover_clearance
-        self.force_walk, self.estimate_disturbance = force_walk, estimate_disturbance
+        self.privileged_noise = (0.02, 0.05)  # m, m/s the filter assumes where the env states no sensor model
+        if not model_error > 0:
+            raise ValueError(f"model_error must be > 0 m/s^2, got {model_error!r}")
+        self.force_walk, self.estimate_disturbance, self.model_error = force_walk, estimate_disturbance, model_error
         self.sensor_mode = False
 
     def _make_ocp(self, rk4_steps: int) -> LandingOCP:
@@ -131,15 +144,15 @@ class RobustNMPC(SwitchedNMPC):
             self.scenario = None
             self._spec = SENSORS
             self.predictor = DeckPredictor(self.sample_time, sensors.deck_latency)
-            velocity_noise = sensors.velocity
+            noise = (max(sensors.relative_position, sensors.altitude), sensors.velocity)
         else:
             self.scenario = briefing.require_scenario(type(self).__name__)
             self._spec = OBSERVATIONS[briefing.observation or ("paper" if self.scenario.deck.is_single_wave_float
                                                                else "deck")]
             self.predictor = None
-            velocity_noise = 0.0
-        self.filter = VelocityDisturbanceFilter(self.quadrotor.mass, self.sample_time, velocity_noise,
-                                                self.force_walk)
+            noise = self.privileged_noise
+        self.filter = TranslationFilter(self.quadrotor.mass, self.sample_time, *noise, self.force_walk,
+                                        self.model_error)
         self._k = 0
         self._aligned = False
         self._target_peak: float | None = None
@@ -155,20 +168,22 @@ class RobustNMPC(SwitchedNMPC):
         self._deck_mean: float | None = None
         self._highest_heave = -math.inf
         self._reference_altitude = briefing.reference_altitude
+        self._deck_radius = briefing.deck_radius
         self.qp_failures = 0
         self.ipopt_failures = 0
         self.history = []
 
     # --- state -------------------------------------------------------------------------------
     def state_from_observation(self, obs: np.ndarray, t: float) -> np.ndarray:
-        x = self._sensor_state(obs) if self.sensor_mode else super().state_from_observation(obs, t)
-        model_v = None
-        if self._x_prev is not None:
-            model_v = np.asarray(self.ocp.step_function(self._x_prev, self._w_prev)).ravel()[3:6]
-        measured = x[3:6].copy()
-        filtered = self.filter.update(measured, model_v)
-        if self.sensor_mode:  # the filtered velocity replaces the noisy one; privileged ones are exact
-            x[3:6] = filtered
+        if self.sensor_mode:
+            x = self._sensor_state(obs)
+        else:  # the parent's state, with the height above the deck averaged with the rangefinder's
+            x = super().state_from_observation(obs, t)
+            obs = np.asarray(obs, dtype=float)
+            x[2] += self._relative_height(obs, obs[0:3], self._spec.index("gear_clearance")) - obs[2]
+        model = None if self._x_prev is None else np.asarray(self.ocp.step_function(self._x_prev, self._w_prev)).ravel()
+        x[0:3], x[3:6] = self.filter.update(x[0:3], x[3:6], None if model is None else model[0:3],
+                                            None if model is None else model[3:6])
         if self.estimate_disturbance:
             self._disturbance = np.clip(self.filter.d, -5.0, 5.0)
         self._x_prev = x.copy()
@@ -187,15 +202,26 @@ class RobustNMPC(SwitchedNMPC):
                               float(obs[_S["deck_roll"]]), float(obs[_S["deck_pitch"]]))
         heave_now = float(self.predictor.forecast([0.0])[0, 0])
         self._highest_heave = max(self._highest_heave, float(obs[_S["deck_heave"]]))
-        pad_height = float(obs[_S["altitude"]] - rel[2])
-        mean = pad_height - heave_now
-        self._deck_mean = mean if self._deck_mean is None else self._deck_mean + 0.05 * (mean - self._deck_mean)
+        height = self._relative_height(obs, rel, _S["gear_clearance"])
+        mean = float(obs[_S["altitude"]]) - height - heave_now
+        self._deck_mean = mean if self._deck_mean is None else self._deck_mean + 0.02 * (mean - self._deck_mean)
         yaw = float(obs[8])
         if self._yaw is not None:
             yaw = self._yaw + math.remainder(yaw - self._yaw, 2 * math.pi)
         self._yaw = yaw
-        return np.array([rel[0] + self._pad_xy[0], rel[1] + self._pad_xy[1], float(obs[_S["altitude"]]),
+        # Height from the deck's (mean + heave now + our height above it): what decides the touchdown is the
+        # height above the deck, measured directly (relative position, rangefinder), not the GNSS altitude.
+        return np.array([rel[0] + self._pad_xy[0], rel[1] + self._pad_xy[1], self._deck_mean + heave_now + height,
                          own_v[0], own_v[1], own_v[2], obs[6], obs[7], yaw, obs[9], obs[10], obs[11]], dtype=float)
+
+    def _relative_height(self, obs: np.ndarray, rel: np.ndarray, clearance_index: int) -> float:
+        """The centroid's height above the pad: the relative-position reading, averaged over the deck with the
+        rangefinder's (its clearance plus the gear's lever arm) where the gear is over the deck's middle."""
+        height = float(rel[2])
+        if float(np.hypot(rel[0], rel[1])) < 0.5 * self._deck_radius:
+            lever = self.quadrotor.gear_height * math.cos(obs[6]) * math.cos(obs[7])
+            height = 0.5 * (height + float(obs[clearance_index]) + lever)
+        return height
 
     # --- what the deck will do ----------------------------------------------------------------
     def _hover_altitude(self) -> float:
@@ -287,4 +313,4 @@ class RobustNMPC(SwitchedNMPC):
         return out
 
 
-__all__ = ["RobustNMPC", "VelocityDisturbanceFilter"]
+__all__ = ["RobustNMPC", "TranslationFilter"]

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from shiplanding import controllers
-from shiplanding.controllers.robust_nmpc import RobustNMPC, VelocityDisturbanceFilter
+from shiplanding.controllers.robust_nmpc import RobustNMPC, TranslationFilter
 from shiplanding.controllers.rollout import run_episode
 from shiplanding.evaluate.envelope import with_factor
 from shiplanding.evaluate.suites import make_suite
@@ -39,14 +39,15 @@ def _run(controller, scenario, **env_kwargs):
 def test_the_filter_finds_a_constant_force_from_velocities():
     rng = np.random.default_rng(0)
     mass, ts, force = 1.0, 0.1, np.array([0.5, -0.3, 1.2])
-    f = VelocityDisturbanceFilter(mass, ts, velocity_noise=0.05)
-    v = np.zeros(3)
-    f.update(v, None)
-    for _ in range(60):  # 6 s: the model predicts no change, the force accelerates the quadrotor
-        model_v = v.copy()
-        v = v + ts * force / mass
-        f.update(v + rng.normal(0, 0.05, 3), model_v)
+    f = TranslationFilter(mass, ts, position_noise=0.02, velocity_noise=0.05)
+    p, v = np.zeros(3), np.zeros(3)
+    f.update(p, v, None, None)
+    for _ in range(60):  # 6 s: the model predicts motion at constant velocity; the force accelerates it
+        model_p, model_v = f.p + ts * f.v, f.v.copy()
+        p, v = p + ts * v + 0.5 * ts * ts * force / mass, v + ts * force / mass
+        f.update(p + rng.normal(0, 0.02, 3), v + rng.normal(0, 0.05, 3), model_p, model_v)
     np.testing.assert_allclose(f.d, force, atol=0.15)
+    np.testing.assert_allclose(f.v, v, atol=0.05)
 
 
 @pytest.mark.parametrize("condition", [{"disturbance": FixedAirframe(mass=0.15)},
