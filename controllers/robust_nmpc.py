@@ -250,13 +250,14 @@ class RobustNMPC(SwitchedNMPC):
         t = self.time
         if not self.sensor_mode:
             return self.scenario.deck.next_peak_time(t + after)
-        lead, _ = self.predictor.next_peak(min_lead=after, max_lead=after + 15.0)
+        lead, _ = self.predictor.next_peak(min_lead=after, max_lead=min(after + 15.0, self.predictor.horizon))
         return None if not math.isfinite(lead) else t + lead
 
     def _deck_height_at(self, time: float) -> float:
         if not self.sensor_mode:
             return self.scenario.deck.height(time)
-        return self._deck_mean + float(self.predictor.forecast([max(time - self.time, 0.0)])[0, 0])
+        lead = min(max(time - self.time, 0.0), self.predictor.horizon)
+        return self._deck_mean + float(self.predictor.forecast([lead])[0, 0])
 
     # --- switching ---------------------------------------------------------------------------
     def _is_aligned(self, x: np.ndarray, t: float) -> bool:

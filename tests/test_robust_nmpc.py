@@ -107,3 +107,20 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="landing_speed"):
         RobustNMPC(landing_speed=-0.1)
     assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
+
+
+@pytest.mark.parametrize("env_id, suite", [("ShipLanding-Sensors-v0", "paper"),
+                                           ("ShipLanding-SeaState-Sensors-v0", "sea-state-2")])
+def test_lands_on_sensors_only_with_wind_and_mismatch(robust, env_id, suite):
+    for i, scenario in enumerate(make_suite(suite, 2, 10_000)):
+        env = gym.make(env_id)
+        episode = run_episode(robust, scenario, env=env, seed=i)
+        assert env.unwrapped.briefing().scenario is None  # it flew without the sea
+        assert episode.landing is not None and episode.landing.success, episode.termination_reason
+
+
+def test_the_paper_nmpc_refuses_the_sensor_mode(paper_nmpc):
+    env = gym.make("ShipLanding-Sensors-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="needs the true scenario"):
+        paper_nmpc.reset(env.unwrapped.briefing())
