@@ -19,12 +19,18 @@ EXAMPLES = """examples:
   shiplanding-evaluate --out results/paper --resume      # finish an interrupted run
   shiplanding-evaluate --controllers nmpc,robust-nmpc --condition mass+15   # the world differs from the model
   shiplanding-evaluate --controllers robust-nmpc --suite sea-state-3 --condition sensors
+  shiplanding-evaluate --backend ray --address HEAD:6379 --episodes 10000   # on a Ray cluster (docs/cluster.md)
 
 Writes DIR/episodes.csv (one row per episode), DIR/timings.csv, DIR/summary.json,
 DIR/report.md and PNG figures. Every controller sees the same list of scenarios.
+
+Exit status: 0 done, 2 bad flags or no cluster, 3 done but some episodes were recorded as
+errors (their Ray worker died twice; --resume runs them again), 130 interrupted.
 """
 
 DEFAULT_CONTROLLERS = "nmpc,ppo,naive"
+DEFAULT_JOBS = min(2, os.cpu_count() or 1)
+EXIT_ERROR_ROWS = 3
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -42,8 +48,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--condition", default="privileged",
                         help=f"one of {', '.join(sorted(CONDITIONS))}: what the world adds to the suite "
                              "(sensors only, wind, mismatch, noise; default: %(default)s)")
-    parser.add_argument("--jobs", type=bounded_int(1, MAX_JOBS), default=min(2, os.cpu_count() or 1),
-                        help="worker processes (default: %(default)s)")
+    parser.add_argument("--jobs", type=bounded_int(1, MAX_JOBS), default=None,
+                        help=f"worker processes, or CPUs of the local Ray cluster (default: {DEFAULT_JOBS}); with "
+                             "--address: most episodes at once (default: all the cluster's CPUs)")
+    parser.add_argument("--backend", choices=("process", "ray"), default="process",
+                        help="process: a local process pool; ray: Ray tasks, on a local cluster of --jobs CPUs or "
+                             "the one at --address (needs the cluster extra; default: %(default)s)")
+    parser.add_argument("--address", metavar="ADDR",
+                        help="with --backend ray: the running Ray cluster to use (HOST:PORT of its head, "
+                             "ray://HOST:PORT or auto); without it a local one is started for the run")
     parser.add_argument("--out", type=Path, default=Path("results"), help="output folder (default: %(default)s)")
     parser.add_argument("--save-trajectories", action="store_true", help="write one .npz per episode")
     parser.add_argument("--resume", action="store_true", help="continue the run already in --out")
@@ -57,6 +70,7 @@ def validate(args, parser) -> list[str]:
     from shiplanding.evaluate.conditions import CONDITIONS
     from shiplanding.evaluate.suites import SUITES
 
+    _check_backend(args, parser)
     names = [n.strip() for n in args.controllers.split(",") if n.strip()]
     if not names:
         parser.error("--controllers is empty; expected names such as " + DEFAULT_CONTROLLERS)
@@ -73,6 +87,25 @@ def validate(args, parser) -> list[str]:
     _check_out(args, parser, {"controllers": names, "suite": args.suite, "condition": args.condition,
                               "episodes": args.episodes, "seed": args.seed})
     return names
+
+
+def _check_backend(args, parser) -> None:
+    """--address only with --backend ray; Ray installed and the cluster answering before any work."""
+    if args.address is not None and args.backend != "ray":
+        parser.error(f"--address {args.address!r} is a Ray cluster's: it needs --backend ray")
+    if args.jobs is None and not (args.backend == "ray" and args.address is not None):
+        args.jobs = DEFAULT_JOBS
+    if args.backend != "ray":
+        return
+    from shiplanding.evaluate import ray_backend
+
+    try:
+        ray_backend.import_ray(local=args.address is None)
+    except ray_backend.RayUnavailable as err:
+        parser.error(str(err))
+    problem = ray_backend.unreachable(args.address) if args.address is not None else None
+    if problem:
+        parser.error(problem)
 
 
 def _check_controllers_fit_the_suite(names: list[str], suite: str, condition: str, parser) -> None:
@@ -152,7 +185,7 @@ def main(argv=None) -> int:
     from shiplanding.controllers.rollout import run_episode
     from shiplanding.evaluate import report
     from shiplanding.evaluate.conditions import condition_kwargs, episode_seed
-    from shiplanding.evaluate.runner import Task, read_rows, run
+    from shiplanding.evaluate.runner import BackendError, Task, read_rows, run
     from shiplanding.evaluate.suites import make_suite
     from shiplanding_env import world_kwargs
 
@@ -168,11 +201,15 @@ def main(argv=None) -> int:
     tasks = [Task(name, args.suite, args.seed, i, s, str(trajectory_dir) if trajectory_dir else None,
                   args.condition) for name in names for i, s in enumerate(scenarios)]
     try:
-        run(tasks, args.out, args.jobs, progress=not args.no_progress)
+        errors = run(tasks, args.out, args.jobs, progress=not args.no_progress, backend=args.backend,
+                     address=args.address)
     except KeyboardInterrupt:
         print(f"\ninterrupted; finished episodes are in {args.out / 'episodes.csv'}; "
               "rerun with --resume to finish", file=sys.stderr)
         return 130
+    except BackendError as err:
+        print(f"shiplanding-evaluate: error: {err}", file=sys.stderr)
+        return 2
 
     rows = read_rows(args.out / "episodes.csv")
     summary = report.summarise(rows, names)
@@ -188,6 +225,10 @@ def main(argv=None) -> int:
           f"seed {args.seed}")
     print(report.format_table(summary))
     print(f"report: {path}")
+    if errors:
+        print(f"{errors} episode(s) recorded as errors (termination_reason 'error', counted as failures): their "
+              "worker died on both tries; rerun with --resume to run them again", file=sys.stderr)
+        return EXIT_ERROR_ROWS
     return 0
 
 

@@ -10,7 +10,8 @@ from run to run.
 
 * ``controller``, ``suite``, ``condition`` (:mod:`shiplanding.evaluate.conditions`), ``seed`` (suite
   seed), ``episode`` (index in the suite);
-* ``termination_reason`` (touchdown, water, arena, speed, tilt, spin, time_limit),
+* ``termination_reason`` (touchdown, water, arena, speed, tilt, spin, time_limit; ``error``: the
+  episode could not be run, see below),
   ``success``, ``touched_deck``, ``on_pad``;
 * ``peak_time_error`` [s], ``peak_height_error`` [m], ``impact_velocity`` [m/s, signed,
   negative = closing], ``horizontal_speed`` [m/s], ``offset`` [m], ``tilt`` [rad]: the
@@ -33,10 +34,18 @@ anywhere by a hard kill (even inside its last number) fails it and is dropped on
 An interrupt (SIGINT, Ctrl-C) stops the run even where a solver catches it (CasADi turns it
 into a failed solve and goes on): the handler also raises a flag, and an episode that ran while
 it was raised is never recorded. Worker processes exit when the main process dies.
+
+Backends (``run(..., backend=)``): ``"process"`` runs the episodes in a local process pool (or in
+this process with ``jobs=1``); ``"ray"`` runs them as Ray tasks on a cluster
+(:mod:`shiplanding.evaluate.ray_backend`, an optional extra), with the same ``episodes.csv``. Rows
+are written here, by this process, whichever backend ran them. An episode the Ray backend could
+not run (its worker died on both tries) gets an error row (:func:`error_row`: termination_reason
+``error``, no landing figures, no timing row); ``--resume`` runs such episodes again.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -45,6 +54,7 @@ import signal
 import threading
 import time
 import zlib
+from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -69,6 +79,13 @@ TIMING_COLUMNS = ("controller", "episode", "episode_wall_s", "solve_median_ms", 
                   "feedback_median_ms", "feedback_max_ms")
 CHECKSUM = "checksum"
 """Last column of both files: CRC-32 of the row's other cells (see :func:`row_checksum`)."""
+ERROR = "error"
+"""``termination_reason`` of an episode that could not be run (see :func:`error_row`)."""
+BACKENDS = ("process", "ray")
+
+
+class BackendError(RuntimeError):
+    """A backend could not run the episodes at all (no cluster at the address, ...): a message for the user."""
 
 
 @dataclass(frozen=True)
@@ -177,13 +194,29 @@ def run_task(task: Task) -> tuple[dict, dict]:
               "feedback_median_ms": float(np.median(feedback)) if feedback.size else math.nan,
               "feedback_max_ms": float(feedback.max()) if feedback.size else math.nan}
     if task.trajectory_dir is not None:
-        path = Path(task.trajectory_dir) / f"{task.controller}_{task.episode:05d}.npz"
+        path = trajectory_path(task.trajectory_dir, task)
         np.savez_compressed(
             path, time=episode.times, quad_state=episode.states, deck_height=episode.deck_heights,
             deck_heave_rate=np.array([scenario.deck.heave_rate(t) for t in episode.times]),
             action=episode.actions, scenario_json=np.array(json.dumps(scenario.to_dict())),
         )
     return row, timing
+
+
+def trajectory_path(directory, task: Task) -> Path:
+    """Where ``--save-trajectories`` puts the episode of ``task`` in ``directory``."""
+    return Path(directory) / f"{task.controller}_{task.episode:05d}.npz"
+
+
+def error_row(task: Task) -> dict:
+    """The ``episodes.csv`` row of an episode that could not be run: termination_reason ``error``, not a
+    success, no touchdown, landing figures, time to land and control effort nan, counts 0; the scenario
+    columns describe the episode's scenario as in any row."""
+    return {"controller": task.controller, "suite": task.suite, "condition": task.condition, "seed": task.seed,
+            "episode": task.episode, "termination_reason": ERROR, "success": False, "touched_deck": False,
+            "on_pad": False, **dict.fromkeys(LANDING_FIGURES, math.nan), "time_to_land": math.nan,
+            "control_effort": math.nan, "steps": 0, "qp_failures": 0, "ipopt_failures": 0,
+            **scenario_parameters(task.scenario)}
 
 
 def _typed(key: str, value: str):
@@ -250,8 +283,10 @@ def _format(row: dict) -> dict:
     return {k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}
 
 
-def _sort_file(path: Path, columns) -> None:
+def _sort_file(path: Path, columns, drop_errors: bool = False) -> None:
     rows = read_rows(path, typed=False)
+    if drop_errors:
+        rows = [r for r in rows if r["termination_reason"] != ERROR]
     rows.sort(key=lambda r: (r["controller"], int(r["episode"])))
     columns = (*columns, CHECKSUM)
     tmp = path.with_suffix(".tmp")
@@ -264,47 +299,71 @@ def _sort_file(path: Path, columns) -> None:
     os.replace(tmp, path)
 
 
-def run(tasks: list[Task], out: Path, jobs: int, progress: bool = True) -> None:
-    """Run the tasks not yet in ``out/episodes.csv``; rows are appended as episodes finish."""
+def _process_results(todo: list[Task], jobs: int) -> Iterator[tuple[dict, dict]]:
+    """(row, timing) of each task as it finishes: in this process (``jobs == 1``) or a process pool."""
+    if jobs == 1:
+        _worker_init()
+        for task in todo:
+            yield run_task(task)
+        return
+    with ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
+        pending = {pool.submit(run_task, t) for t in todo}
+        try:
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    yield future.result()
+        except BaseException:  # an interrupt, an episode's error, or the caller stopped (GeneratorExit)
+            for future in pending:
+                future.cancel()
+            raise
+
+
+def run(tasks: list[Task], out: Path, jobs: int | None, progress: bool = True, backend: str = "process",
+        address: str | None = None) -> int:
+    """Run the tasks not yet in ``out/episodes.csv``; rows are appended as episodes finish.
+
+    ``backend`` is ``"process"`` (``jobs`` worker processes) or ``"ray"`` (Ray tasks: a local cluster of
+    ``jobs`` CPUs, or the running cluster at ``address``; see :mod:`shiplanding.evaluate.ray_backend`).
+    Error rows already in the file are dropped first, so their episodes run again. Returns the number of
+    episodes recorded as errors by this call (0 with the process backend, whose errors stop the run).
+    """
     from tqdm import tqdm
 
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; expected one of {BACKENDS}")
+    if backend == "process" and (address is not None or jobs is None):
+        raise ValueError("the process backend takes a number of jobs and no address")
     episodes_csv, timings_csv = out / "episodes.csv", out / "timings.csv"
     for path, columns in ((episodes_csv, EPISODE_COLUMNS), (timings_csv, TIMING_COLUMNS)):
-        if path.exists():
-            _sort_file(path, columns)  # keep only complete rows before appending
+        if path.exists():  # keep only complete rows before appending; error rows are run again
+            _sort_file(path, columns, drop_errors=path == episodes_csv)
     done = {(r["controller"], int(r["episode"])) for r in read_rows(episodes_csv)}
     todo = [t for t in tasks if (t.controller, t.episode) not in done]
     bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), disable=not progress, unit="episode")
     previous_handler = signal.getsignal(signal.SIGINT)
     in_main_thread = threading.current_thread() is threading.main_thread()
+    errors = 0
     try:
         if in_main_thread:
             catch_interrupts()
-        if jobs == 1:
-            _worker_init()
-            for task in todo:
-                row, timing = run_task(task)
-                _append(episodes_csv, EPISODE_COLUMNS, _format(row))
-                _append(timings_csv, TIMING_COLUMNS, _format(timing))
-                bar.update()
+        if backend == "ray":
+            from shiplanding.evaluate import ray_backend
+
+            results = ray_backend.results(todo, jobs, address)
         else:
-            with ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
-                pending = {pool.submit(run_task, t) for t in todo}
-                try:
-                    while pending:
-                        finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                        for future in finished:
-                            row, timing = future.result()
-                            _append(episodes_csv, EPISODE_COLUMNS, _format(row))
-                            _append(timings_csv, TIMING_COLUMNS, _format(timing))
-                            bar.update()
-                except BaseException:
-                    for future in pending:
-                        future.cancel()
-                    raise
+            results = _process_results(todo, jobs)
+        with contextlib.closing(results):  # an interrupt here stops the workers before we go on
+            for row, timing in results:
+                _append(episodes_csv, EPISODE_COLUMNS, _format(row))
+                if timing is not None:
+                    _append(timings_csv, TIMING_COLUMNS, _format(timing))
+                errors += row["termination_reason"] == ERROR
+                bar.update()
     finally:
         bar.close()
         if in_main_thread:
             signal.signal(signal.SIGINT, previous_handler)
     _sort_file(episodes_csv, EPISODE_COLUMNS)
     _sort_file(timings_csv, TIMING_COLUMNS)
+    return errors
