@@ -108,6 +108,8 @@ class RobustNMPC(SwitchedNMPC):
         if not 0.05 <= tilt_limit <= 1.2:
             raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
         self.tilt_limit = tilt_limit
+        if not kwargs.get("wait_for_peak", True):
+            raise ValueError("RobustNMPC always waits for a peak; the descend-at-once baseline is 'naive'")
         if not 0.0 <= landing_speed <= 1.0:
             raise ValueError(f"landing_speed must be in [0, 1] m/s, got {landing_speed!r}")
         self.landing_speed = landing_speed

@@ -106,6 +106,8 @@ def test_bad_arguments_are_refused():
         RobustNMPC(carrot=0.0)
     with pytest.raises(ValueError, match="landing_speed"):
         RobustNMPC(landing_speed=-0.1)
+    with pytest.raises(ValueError, match="naive"):
+        RobustNMPC(wait_for_peak=False)
     assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
 
 
