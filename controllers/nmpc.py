@@ -133,15 +133,28 @@ class SwitchedNMPC:
     # --- episode -----------------------------------------------------------------------------
     def reset(self, briefing: Briefing | Scenario) -> None:
         """Start an episode. The paper's NMPC knows the sea: it needs the privileged briefing."""
-        briefing = as_briefing(briefing)
-        if abs(briefing.control_period - self.sample_time) > 1e-12:
-            raise ValueError(f"SwitchedNMPC(sample_time={self.sample_time}) cannot run in an env with control "
-                             f"period {briefing.control_period} s; build it with sample_time={briefing.control_period}")
-        briefing.require_action_space(type(self).__name__, self.env_kwargs)
-        self.scenario = briefing.require_scenario("SwitchedNMPC")
+        self._use_the_true_sea(self._accept(briefing))
+        self._start_episode()
+
+    def _use_the_true_sea(self, briefing: Briefing) -> None:
+        """Take the briefing's true scenario (``ValueError`` without one) and its privileged observation."""
+        self.scenario = briefing.require_scenario(type(self).__name__)
         # Both privileged observations start with the same 12 relative-state entries the NMPC reads.
         self._spec = OBSERVATIONS[briefing.observation or ("paper" if self.scenario.deck.is_single_wave_float
                                                            else "deck")]
+
+    def _accept(self, briefing: Briefing | Scenario) -> Briefing:
+        """The briefing, refused (``ValueError``) for another control period or action space."""
+        briefing = as_briefing(briefing)
+        if abs(briefing.control_period - self.sample_time) > 1e-12:
+            raise ValueError(f"{type(self).__name__}(sample_time={self.sample_time}) cannot run in an env with "
+                             f"control period {briefing.control_period} s; build it with "
+                             f"sample_time={briefing.control_period}")
+        briefing.require_action_space(type(self).__name__, self.env_kwargs)
+        return briefing
+
+    def _start_episode(self) -> None:
+        """Forget the previous episode: sample count, stage, target, plan, solver counts."""
         self._k = 0
         self._aligned = False
         self._target_peak: float | None = None

@@ -35,8 +35,7 @@ from shiplanding.controllers.ocp import NX, LandingOCP
 from shiplanding.controllers.switching import gamma as gamma_of
 from shiplanding.controllers.switching import steps_to_peak, xi
 from shiplanding_env import Briefing
-from shiplanding_env.briefing import as_briefing
-from shiplanding_env.observation import OBSERVATIONS, SENSORS
+from shiplanding_env.observation import SENSORS
 
 _S = {name: SENSORS.index(name) for name in SENSORS.names}
 
@@ -133,11 +132,7 @@ class RobustNMPC(SwitchedNMPC):
 
     # --- episode -----------------------------------------------------------------------------
     def reset(self, briefing: Briefing) -> None:
-        briefing = as_briefing(briefing)
-        if abs(briefing.control_period - self.sample_time) > 1e-12:
-            raise ValueError(f"RobustNMPC(sample_time={self.sample_time}) cannot run in an env with control "
-                             f"period {briefing.control_period} s; build it with sample_time={briefing.control_period}")
-        briefing.require_action_space(type(self).__name__, self.env_kwargs)
+        briefing = self._accept(briefing)
         self.sensor_mode = briefing.observation == "sensors"
         if self.sensor_mode:
             from shiplanding.controllers.deck_predictor import DeckPredictor
@@ -148,32 +143,19 @@ class RobustNMPC(SwitchedNMPC):
             self.predictor = DeckPredictor(self.sample_time, sensors.deck_latency)
             noise = (max(sensors.relative_position, sensors.altitude), sensors.velocity)
         else:
-            self.scenario = briefing.require_scenario(type(self).__name__)
-            self._spec = OBSERVATIONS[briefing.observation or ("paper" if self.scenario.deck.is_single_wave_float
-                                                               else "deck")]
+            self._use_the_true_sea(briefing)
             self.predictor = None
             noise = self.privileged_noise
         self.filter = TranslationFilter(self.quadrotor.mass, self.sample_time, *noise, self.force_walk,
                                         self.model_error)
-        self._k = 0
-        self._aligned = False
-        self._target_peak: float | None = None
-        self._descent_start = None
-        self._z = None
-        self._lin = None
-        self._w_prev = np.full(4, self.ocp.w_hover)
+        self._start_episode()
         self._disturbance = np.zeros(3)
-        self._yaw = None
         self._x_prev: np.ndarray | None = None
         self._pad_xy = np.zeros(2)  # sensor mode: the pad's horizontal position in our frame (0 at t = 0)
         self._vessel_v: np.ndarray | None = None
         self._deck_mean: float | None = None
         self._highest_heave = -math.inf
-        self._reference_altitude = briefing.reference_altitude
         self._deck_radius = briefing.deck_radius
-        self.qp_failures = 0
-        self.ipopt_failures = 0
-        self.history = []
 
     # --- state -------------------------------------------------------------------------------
     def state_from_observation(self, obs: np.ndarray, t: float) -> np.ndarray:

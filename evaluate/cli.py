@@ -120,7 +120,8 @@ def _check_controllers_fit_the_suite(names: list[str], suite: str, condition: st
     from shiplanding_env import world_kwargs
 
     scenario = make_suite(suite, 1, 0)[0]
-    kwargs = {**world_kwargs(scenario), **condition_kwargs(condition, world_kwargs(scenario))}
+    world = world_kwargs(scenario)
+    kwargs = {**world, **condition_kwargs(condition, world)}
     if not kwargs:
         return
     for name in names:

@@ -442,6 +442,16 @@ def _potential(x, distance, horizontal_speed, crest_top, highest, world, model):
 
 
 @numba.njit(**_JIT)
+def _pad_relative_limit_and_potential(x, values, world, model):
+    """Envelope limit and shaping potential of an observation whose first entries are the position and
+    velocity relative to the moving pad (the deck and sensor kinds), with the episode's crest."""
+    distance = math.hypot(values[0], values[1])
+    crest = world[W_EPISODE_CREST]
+    return _limit(x, distance, model), _potential(x, distance, math.hypot(values[3], values[4]), crest,
+                                                  max(crest, 0.0), world, model)
+
+
+@numba.njit(**_JIT)
 def _observe_deck(x, t, world, model, low, high, obs, work):
     """The irregular-sea ids' observation (``observation.PRIVILEGED_DECK``): relative to the moving pad,
     the true deck motion and next heave maximum, Hs and Tp. Shaping as ShipLanding-v0's, with the
@@ -462,10 +472,7 @@ def _observe_deck(x, t, world, model, low, high, obs, work):
     )
     for i in range(len(values)):
         obs[i] = min(max(values[i], low[i]), high[i])
-    distance = math.hypot(values[0], values[1])
-    crest = world[W_EPISODE_CREST]
-    return _limit(x, distance, model), _potential(x, distance, math.hypot(values[3], values[4]), crest,
-                                                  max(crest, 0.0), world, model)
+    return _pad_relative_limit_and_potential(x, values, world, model)
 
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -533,10 +540,7 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
         if i == 8:  # yaw, wrapped after the noise
             value = (value + math.pi) % two_pi - math.pi
         obs[i] = min(max(value, low[i]), high[i])
-    distance = math.hypot(values[0], values[1])
-    crest = world[W_EPISODE_CREST]
-    return _limit(x, distance, model), _potential(x, distance, math.hypot(values[3], values[4]), crest,
-                                                  max(crest, 0.0), world, model)
+    return _pad_relative_limit_and_potential(x, values, world, model)
 
 
 @numba.njit(**_JIT)
