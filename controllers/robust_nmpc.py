@@ -14,7 +14,9 @@ and adds what the paper's model-exact setting did not need:
 * **Sensor mode.** With the public briefing (no sea) it builds its own picture: the vessel's velocity
   from own minus relative velocity, the pad's mean height from altitude minus relative height, and
   the deck's future heave from a :class:`~shiplanding.controllers.deck_predictor.DeckPredictor` fed
-  with the vessel's broadcast. The hover altitude is 1 m above the highest heave seen so far.
+  with the vessel's broadcast, starting from the vessel's log of it before the episode
+  (``Briefing.deck_history``). The hover altitude is 1 m above the highest heave of the log's last 30 s
+  and of the episode so far.
   In a privileged mode it reads the true deck motion, as the paper NMPC does.
 * **Landing.** The target is the first heave maximum at least ``min_descent_time`` ahead (of the
   forecast in sensor mode), refined each sample; the landing reference is a glide path that crosses
@@ -126,6 +128,9 @@ class RobustNMPC(SwitchedNMPC):
         self.force_walk, self.estimate_disturbance, self.model_error = force_walk, estimate_disturbance, model_error
         self.sensor_mode = False
 
+    HEAVE_MEMORY = 30.0
+    """s of the vessel's log before the episode whose highest heave sets the first hover altitude."""
+
     def _make_ocp(self, rk4_steps: int) -> LandingOCP:
         return LandingOCP(self.quadrotor, self.horizon, self.sample_time, rk4_steps, disturbance=True,
                           tilt_limit=self.tilt_limit)
@@ -141,6 +146,9 @@ class RobustNMPC(SwitchedNMPC):
             self.scenario = None
             self._spec = SENSORS
             self.predictor = DeckPredictor(self.sample_time, sensors.deck_latency)
+            log = briefing.deck_history if briefing.deck_history is not None else np.zeros((0, 4))
+            self.predictor.extend(log)
+            recent = log[-int(round(self.HEAVE_MEMORY / self.sample_time)):, 0]
             noise = (max(sensors.relative_position, sensors.altitude), sensors.velocity)
         else:
             self._use_the_true_sea(briefing)
@@ -154,7 +162,7 @@ class RobustNMPC(SwitchedNMPC):
         self._pad_xy = np.zeros(2)  # sensor mode: the pad's horizontal position in our frame (0 at t = 0)
         self._vessel_v: np.ndarray | None = None
         self._deck_mean: float | None = None
-        self._highest_heave = -math.inf
+        self._highest_heave = float(recent.max()) if self.sensor_mode and len(recent) else -math.inf
         self._deck_radius = briefing.deck_radius
 
     # --- state -------------------------------------------------------------------------------

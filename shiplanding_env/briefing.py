@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from shiplanding_env.params import QuadrotorParams
 from shiplanding_env.scenario import Scenario
@@ -21,7 +23,10 @@ class Briefing:
     observation mode (``None``: not told, as for a briefing built from a bare scenario), so that a
     controller made for another space refuses at reset instead of flying the wrong units.
     ``sensors`` is the sensor model of the ``"sensors"`` observation (its noise levels and the deck
-    broadcast's latency are datasheet facts a controller may use).
+    broadcast's latency are datasheet facts a controller may use). ``deck_history`` (sensor mode) is the
+    vessel's log of that broadcast before the episode: ``(n, 4)`` rows of heave, heave rate, roll, pitch, row
+    ``j`` received at ``t = -(n - j) * control_period``, each as the observation gives it (latency, noise);
+    ``None`` in the privileged modes, an empty log when ``SensorModel.deck_history`` is 0.
     """
 
     pad_radius: float
@@ -34,11 +39,12 @@ class Briefing:
     normalize_actions: bool | None = None
     observation: str | None = None
     sensors: SensorModel | None = None
+    deck_history: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     @classmethod
     def public(cls, scenario: Scenario, quadrotor: QuadrotorParams | None = None, control_period: float = 0.1,
                action_mode: str | None = None, normalize_actions: bool | None = None,
-               sensors: SensorModel | None = None) -> Briefing:
+               sensors: SensorModel | None = None, deck_history: np.ndarray | None = None) -> Briefing:
         """The sensor mode's briefing: the pad and deck geometry, the nominal quadrotor and the sensors; not the
         sea, the vessel's motion, the start or the reference altitude (a sampler may derive that from the
         episode's crest, an oracle): ``reference_altitude`` is ``None`` and the controller picks its own."""
@@ -47,7 +53,8 @@ class Briefing:
         return cls(pad_radius=scenario.vessel.pad_radius, deck_radius=scenario.vessel.deck_radius,
                    quadrotor=quadrotor or QuadrotorParams(), reference_altitude=None,
                    control_period=float(control_period), scenario=None, action_mode=action_mode,
-                   normalize_actions=normalize_actions, observation="sensors", sensors=sensors or SensorModel())
+                   normalize_actions=normalize_actions, observation="sensors", sensors=sensors or SensorModel(),
+                   deck_history=_deck_log(deck_history))
 
     @classmethod
     def privileged(cls, scenario: Scenario, quadrotor: QuadrotorParams | None = None,
@@ -89,6 +96,15 @@ class Briefing:
             raise ValueError(f"{who} needs the true scenario (the privileged briefing of ShipLanding-v0); "
                              "this env's briefing withholds it")
         return self.scenario
+
+
+def _deck_log(value) -> np.ndarray:
+    """A read-only ``(n, 4)`` float copy of a deck-motion log (``None``: an empty one)."""
+    log = np.zeros((0, 4)) if value is None else np.array(value, dtype=float)
+    if log.ndim != 2 or log.shape[1] != 4 or not np.all(np.isfinite(log)):
+        raise ValueError(f"Briefing.deck_history must be a finite (n, 4) array, got shape {log.shape}")
+    log.setflags(write=False)
+    return log
 
 
 def as_briefing(value) -> Briefing:

@@ -297,8 +297,10 @@ class ShipLandingEnv(gym.Env):
         if self.scenario is None:
             raise RuntimeError("briefing() called before reset()")
         if self.observation == "sensors":
+            log = np.empty((int(round(self.sensors.deck_history / self.control_period)), 4))
+            sim.deck_broadcast_log(self._world, self.model, self.control_period, log)
             return Briefing.public(self.scenario, self.quadrotor, self.control_period, self.action_mode,
-                                   self.normalize_actions, self.sensors)
+                                   self.normalize_actions, self.sensors, log)
         return Briefing.privileged(self.scenario, self.quadrotor, self.control_period, self.action_mode,
                                    self.normalize_actions, self.observation)
 

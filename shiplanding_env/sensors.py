@@ -19,6 +19,11 @@ deck roll / pitch           0.2 deg                    broadcast at the control 
 gear clearance              2 cm                       downward laser rangefinder
 ==========================  =========================  ==========================================
 
+The vessel logs its broadcast: at reset the public briefing hands over the last ``deck_history``
+seconds of it (300 s by default, :attr:`Briefing.deck_history`, the same noise model), as a ship's
+motion-monitoring computer keeps its record, so that a deck-motion predictor starts with minutes of
+data instead of none (an irregular sea needs about two minutes of it for a 1 s forecast to 5 cm).
+
 The noise is drawn by a counter-based generator inside the compiled observation (a SplitMix64
 hash of the episode's key and the sample's index, then Box-Muller), not by a numpy Generator per
 step: the single env and every row of the native vector env then draw the same numbers without a
@@ -36,6 +41,8 @@ import numpy as np
 
 MAX_LATENCY = 1.0
 """Longest deck-broadcast latency accepted, s."""
+MAX_HISTORY = 3600.0
+"""Longest log of the deck broadcast before the episode, s (``SensorModel.deck_history``)."""
 SENSOR_STREAM = 0x5E5
 """Spawn key of the sensors' generator (see :func:`sensor_rng`)."""
 KEY_LIMIT = 2**52
@@ -59,6 +66,7 @@ class SensorModel:
     deck_attitude: float = 0.0035
     gear_clearance: float = 0.02
     deck_latency: float = 0.1
+    deck_history: float = 300.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -69,18 +77,21 @@ class SensorModel:
             object.__setattr__(self, f.name, float(value))
         if self.deck_latency > MAX_LATENCY:
             raise ValueError(f"SensorModel.deck_latency must be in [0, {MAX_LATENCY}] s, got {self.deck_latency!r}")
+        if self.deck_history > MAX_HISTORY:
+            raise ValueError(f"SensorModel.deck_history must be in [0, {MAX_HISTORY}] s, got {self.deck_history!r}")
 
     @classmethod
     def exact(cls) -> SensorModel:
-        """Noise-free, bias-free, no latency: the sensor layout with true readings (for tests and ablations)."""
-        return cls(**{f.name: 0.0 for f in fields(cls)})
+        """Noise-free, bias-free, no latency: the sensor layout with true readings (for tests and ablations); the
+        default deck-motion log, exact too."""
+        return cls(**{f.name: 0.0 for f in fields(cls) if f.name != "deck_history"})
 
     def scaled(self, factor: float) -> SensorModel:
-        """Every noise and bias level times ``factor`` (the latency unchanged)."""
+        """Every noise and bias level times ``factor`` (the latency and the log's length unchanged)."""
         if isinstance(factor, bool) or not (isinstance(factor, numbers.Real) and math.isfinite(factor) and factor >= 0):
             raise ValueError(f"SensorModel.scaled factor must be a finite number >= 0, got {factor!r}")
-        values = {k: v * factor for k, v in asdict(self).items() if k != "deck_latency"}
-        return SensorModel(**values, deck_latency=self.deck_latency)
+        values = {k: v * factor for k, v in asdict(self).items() if k not in ("deck_latency", "deck_history")}
+        return SensorModel(**values, deck_latency=self.deck_latency, deck_history=self.deck_history)
 
     def noise_array(self) -> np.ndarray:
         """Per-field noise standard deviation, in the order of ``observation.SENSORS``."""
@@ -120,4 +131,4 @@ def episode_key(rng: np.random.Generator) -> float:
     return float(rng.integers(1, KEY_LIMIT))
 
 
-__all__ = ["KEY_LIMIT", "MAX_LATENCY", "SENSOR_FIELDS", "SensorModel", "episode_key", "sensor_rng"]
+__all__ = ["KEY_LIMIT", "MAX_HISTORY", "MAX_LATENCY", "SENSOR_FIELDS", "SensorModel", "episode_key", "sensor_rng"]

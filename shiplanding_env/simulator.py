@@ -543,6 +543,29 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
     return _pad_relative_limit_and_potential(x, values, world, model)
 
 
+_LOG_SALT = np.uint64(0x10C510C510C510C5)
+_LOG_FIELDS = 16  # the deck broadcast's first field in the sensor observation (heave, rate, roll, pitch follow)
+
+
+@numba.njit(**_JIT)
+def deck_broadcast_log(world, model, sample_time, out):
+    """The vessel's broadcast before the episode: ``out[j]`` (heave, heave rate, roll, pitch) is the sample that
+    arrived at ``t = -(len(out) - j) * sample_time``, ``M_DECK_LATENCY`` old, with the sensor model's noise (a
+    stream of the episode's key of its own, so the episode's observations are the same with or without it)."""
+    motion = np.empty(DECK_MOTION_SIZE)
+    key = np.uint64(world[W_SENSOR_KEY]) ^ _LOG_SALT
+    count = out.shape[0]
+    for j in range(count):
+        deck_motion(world, -(count - j) * sample_time - model[M_DECK_LATENCY], motion)
+        values = (motion[0], motion[1], motion[3], motion[4])
+        for c in range(4):
+            noise = model[M_SENSOR_NOISE + _LOG_FIELDS + c]
+            value = values[c]
+            if noise > 0.0:
+                value += noise * noise_normal(key, np.uint64(4 * j + c))
+            out[j, c] = value
+
+
 @numba.njit(**_JIT)
 def observe(x, t, world, model, low, high, obs, work):
     """Fill the float32 observation of the model's kind; return ``(limit, potential)``.

@@ -711,6 +711,37 @@ def test_sensor_mode_briefing_withholds_the_sea():
     assert gym.make("ShipLanding-SeaState-v0").unwrapped.sensors is None
 
 
+def test_the_briefing_hands_over_the_vessels_log_of_its_broadcast():
+    """300 s of the deck broadcast before t = 0, as the observation gives it: row j arrived at -(n - j) Ts,
+    ``deck_latency`` old, with the broadcast's noise; its own stream, so the episode is the same without it."""
+    sensors = SensorModel(deck_latency=0.2)
+    env = make_raw_env(observation="sensors", sensors=sensors, scenario_sampler="sea-states")
+    obs, _ = env.reset(seed=4)
+    log = env.briefing().deck_history
+    assert log.shape == (3000, 4) and not log.flags.writeable
+    deck = env.scenario.deck
+    truth = np.array([deck.motion(-(3000 - j) * 0.1 - 0.2)[[0, 1, 3, 4]] for j in range(3000)])
+    error = log - truth
+    np.testing.assert_allclose(error.std(axis=0), [0.02, 0.05, 0.0035, 0.0035], rtol=0.06)
+    assert np.all(np.abs(error.mean(axis=0)) < 4 * error.std(axis=0) / np.sqrt(3000))
+    assert abs(np.corrcoef(error[:-1, 0], error[1:, 0])[0, 1]) < 0.06  # white
+    np.testing.assert_array_equal(env.briefing().deck_history, log)  # the same log on every call
+    exact = make_raw_env(observation="sensors", sensors=dataclasses.replace(ZERO_SENSORS, deck_latency=0.2),
+                         scenario_sampler="sea-states")
+    exact.reset(seed=4)
+    np.testing.assert_allclose(exact.briefing().deck_history, truth, atol=1e-12)
+    short = make_raw_env(observation="sensors", sensors=dataclasses.replace(sensors, deck_history=0.0),
+                         scenario_sampler="sea-states")
+    short_obs, _ = short.reset(seed=4)
+    assert short.briefing().deck_history.shape == (0, 4)
+    np.testing.assert_array_equal(short_obs, obs)  # the log draws no number of the episode's streams
+    env.reset(seed=5)
+    assert not np.array_equal(env.briefing().deck_history, log)
+    privileged = make_raw_env()
+    privileged.reset(seed=0)
+    assert privileged.briefing().deck_history is None
+
+
 def test_sensor_world_ids():
     for name in ("ShipLanding-Sensors-v0", "ShipLanding-Sensors-Attitude-v0", "ShipLanding-SeaState-Sensors-v0",
                  "ShipLanding-SeaState-Sensors-Attitude-v0"):
@@ -731,7 +762,8 @@ def test_sensor_world_ids():
     ({"attitude": -1}, "SensorModel.attitude"), ({"velocity": math.nan}, "SensorModel.velocity"),
     ({"altitude": math.inf}, "SensorModel.altitude"), ({"body_rate": "0.1"}, "SensorModel.body_rate"),
     ({"deck_latency": 1.5}, "SensorModel.deck_latency"), ({"deck_latency": -0.1}, "SensorModel.deck_latency"),
-    ({"gear_clearance": True}, "SensorModel.gear_clearance"),
+    ({"gear_clearance": True}, "SensorModel.gear_clearance"), ({"deck_history": -1.0}, "SensorModel.deck_history"),
+    ({"deck_history": 4000.0}, "SensorModel.deck_history"), ({"deck_history": math.nan}, "SensorModel.deck_history"),
 ])
 def test_sensor_model_refuses_bad_values(kwargs, match):
     with pytest.raises(ValueError, match=match):
