@@ -40,6 +40,8 @@ from shiplanding_env import Briefing
 from shiplanding_env.observation import SENSORS
 
 _S = {name: SENSORS.index(name) for name in SENSORS.names}
+FORECAST_LOG_LEADS = (0.0, 0.5, 1.0, 2.0, 3.0)
+"""Now and the horizons (s) whose deck-heave forecast the sensor mode logs for the evaluation."""
 
 
 class TranslationFilter:
@@ -163,6 +165,7 @@ class RobustNMPC(SwitchedNMPC):
         self._vessel_v: np.ndarray | None = None
         self._deck_mean: float | None = None
         self._highest_heave = float(recent.max()) if self.sensor_mode and len(recent) else -math.inf
+        self._forecasts: list[tuple] = []  # (time, heave forecast at FORECAST_LOG_LEADS[1:])
         self._deck_radius = briefing.deck_radius
 
     # --- state -------------------------------------------------------------------------------
@@ -192,7 +195,9 @@ class RobustNMPC(SwitchedNMPC):
             self._pad_xy = self._pad_xy + self.sample_time * self._vessel_v
         self.predictor.update(float(obs[_S["deck_heave"]]), float(obs[_S["deck_heave_rate"]]),
                               float(obs[_S["deck_roll"]]), float(obs[_S["deck_pitch"]]))
-        heave_now = float(self.predictor.forecast([0.0])[0, 0])
+        forecast = self.predictor.forecast(FORECAST_LOG_LEADS)[:, 0]
+        heave_now = float(forecast[0])
+        self._forecasts.append((self.time, *forecast[1:]))
         self._highest_heave = max(self._highest_heave, float(obs[_S["deck_heave"]]))
         height = self._relative_height(obs, rel, _S["gear_clearance"])
         mean = float(obs[_S["altitude"]]) - height - heave_now
@@ -301,9 +306,16 @@ class RobustNMPC(SwitchedNMPC):
         return ref_b, ref_a
 
     def diagnostics(self) -> dict:
+        """The parent's, the disturbance estimate and, in sensor mode, the deck forecasts made each sample
+        (``deck_forecasts``: leads in s, times, and the forecast heave per time and lead), which the
+        evaluation scores against the true sea."""
         out = super().diagnostics()
         out["disturbance_force"] = [float(v) for v in self._disturbance]
+        if self.sensor_mode and self._forecasts:
+            table = np.array(self._forecasts)
+            out["deck_forecasts"] = {"leads": list(FORECAST_LOG_LEADS[1:]), "times": table[:, 0].tolist(),
+                                     "heave": table[:, 1:].tolist()}
         return out
 
 
-__all__ = ["RobustNMPC", "TranslationFilter"]
+__all__ = ["FORECAST_LOG_LEADS", "RobustNMPC", "TranslationFilter"]

@@ -221,6 +221,9 @@ def main(argv=None) -> int:
     figures.append(report.plot_example_trajectories(examples, scenarios[0], args.out))
     if args.suite == "random":
         figures.append(report.plot_success_by_parameter(rows, names, args.out))
+    forecasts = report.plot_forecast_errors(rows, names, args.out)
+    if forecasts is not None:
+        figures.append(forecasts)
     path = report.write_report(args.out, summary, run_info, figures)
     print(f"suite {args.suite!r}, condition {args.condition!r}, {args.episodes} episodes per controller, "
           f"seed {args.seed}")

@@ -29,6 +29,27 @@ SUMMARY_FIGURES = {
 """Figures summarised per controller (over episodes that touched the deck), with their units."""
 
 
+FORECAST_LEADS = (0.5, 1.0, 2.0, 3.0)
+FORECAST_COLUMNS = tuple(f"forecast_rmse_{lead:g}s" for lead in FORECAST_LEADS)
+"""Per-episode RMSE [m] of a controller's own deck-heave forecast at each horizon (``deck_forecasts``)."""
+
+
+def forecast_errors(forecasts: dict | None, scenario) -> dict:
+    """The ``forecast_rmse_*`` columns: a controller's logged deck-heave forecasts (diagnostics
+    ``deck_forecasts``: ``leads`` [s], ``times`` [s], ``heave`` per time and lead, about the deck's mean)
+    against the true sea's heave at time + lead; nan for a lead not logged or a controller that logs none."""
+    out = dict.fromkeys(FORECAST_COLUMNS, math.nan)
+    if not forecasts or not forecasts.get("times"):
+        return out
+    times, heave = np.asarray(forecasts["times"], dtype=float), np.asarray(forecasts["heave"], dtype=float)
+    deck = scenario.deck
+    for j, lead in enumerate(forecasts["leads"]):
+        if float(lead) in FORECAST_LEADS:
+            truth = np.array([deck.motion(t + lead)[0] for t in times])
+            out[f"forecast_rmse_{float(lead):g}s"] = float(np.sqrt(np.mean(np.square(heave[:, j] - truth))))
+    return out
+
+
 def control_effort(actions: np.ndarray, dt: float, params: QuadrotorParams) -> float:
     """``sum_k dt * sum_i ((u_k,i - u_hover,i) / half_range_i)^2`` over the applied inputs.
 

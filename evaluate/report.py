@@ -43,8 +43,22 @@ def summarise(rows: list[dict], controllers: list[str]) -> dict:
             "qp_failures": int(sum(r["qp_failures"] for r in mine)),
             "ipopt_failures": int(sum(r["ipopt_failures"] for r in mine)),
             "figures": {key: describe(_figure_values(touched, key)) for key in SUMMARY_FIGURES},
+            "deck_forecast_rmse_cm": _forecast_rmse(mine),
         }
     return summary
+
+
+def _forecast_rmse(rows: list[dict]) -> dict:
+    """Horizon -> RMS over the episodes of each one's deck-forecast RMSE, cm (empty: the controller logs none)."""
+    from shiplanding.evaluate.metrics import FORECAST_COLUMNS, FORECAST_LEADS
+
+    out = {}
+    for lead, column in zip(FORECAST_LEADS, FORECAST_COLUMNS):
+        values = np.array([r.get(column, math.nan) for r in rows], dtype=float)
+        values = values[np.isfinite(values)]
+        if values.size:
+            out[f"{lead:g}"] = float(100.0 * np.sqrt(np.mean(np.square(values))))
+    return out
 
 
 def format_table(summary: dict) -> str:
@@ -158,6 +172,31 @@ def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Pat
     return _save(fig, out / "success_by_parameter.png")
 
 
+def plot_forecast_errors(rows: list[dict], controllers: list[str], out: Path) -> Path | None:
+    """RMS over the episodes of each episode's deck-heave forecast RMSE against the horizon, per controller that
+    forecasts (``forecast_rmse_*`` columns); None when none does."""
+    from shiplanding.evaluate.metrics import FORECAST_COLUMNS, FORECAST_LEADS
+
+    curves = {}
+    for name in controllers:
+        table = np.array([[r.get(c, math.nan) for c in FORECAST_COLUMNS] for r in rows if r["controller"] == name],
+                         dtype=float)
+        if table.size and np.isfinite(table).any():
+            curves[name] = 100.0 * np.sqrt(np.nanmean(np.square(table), axis=0))
+    if not curves:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    for name, curve in curves.items():
+        ax.plot(FORECAST_LEADS, curve, marker="o", label=name)
+    ax.set_xlabel("forecast horizon [s]")
+    ax.set_ylabel("deck heave RMSE [cm]")
+    ax.set_title("The controllers' own deck forecasts against the true sea", fontsize=10)
+    ax.set_ylim(0.0, None)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out / "forecast_errors.png")
+
+
 def write_report(out: Path, summary: dict, run_info: dict, figures: list[Path]) -> Path:
     (out / "summary.json").write_text(json.dumps({"run": run_info, "controllers": summary}, indent=2))
     lines = [
@@ -173,6 +212,9 @@ def write_report(out: Path, summary: dict, run_info: dict, figures: list[Path]) 
         reasons = ", ".join(f"{k}: {v}" for k, v in s["termination_reasons"].items())
         lines.append(f"- **{name}**: {reasons}; QP failures {s['qp_failures']}, IPOPT failures "
                      f"{s['ipopt_failures']}.")
+        if s.get("deck_forecast_rmse_cm"):
+            errors = ", ".join(f"{v:.1f} cm at {k} s" for k, v in s["deck_forecast_rmse_cm"].items())
+            lines.append(f"  Its own deck-heave forecast against the true sea (RMS over episodes): {errors}.")
     lines.append("")
     for path in figures:
         lines += [f"![{path.stem}]({path.name})", ""]

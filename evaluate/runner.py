@@ -18,6 +18,9 @@ from run to run.
   env's ``info["landing"]``;
 * ``time_to_land`` [s], ``control_effort`` [s] (see :func:`evaluate.metrics.control_effort`),
   ``steps``, ``qp_failures``, ``ipopt_failures`` (NMPC solver fallbacks in the episode);
+* ``forecast_rmse_0.5s`` .. ``forecast_rmse_3s`` [m]: the RMSE of the controller's own deck-heave
+  forecasts at that horizon over the episode's samples, against the true sea (controllers that
+  forecast from sensors, e.g. the robust NMPC in sensor mode; empty for the others);
 * the scenario (:meth:`shiplanding_env.Scenario.describe`): ``components`` (wave components),
   ``amplitude`` [m], ``wavenumber`` [rad/m], ``wave_direction_deg``, ``phase`` [rad] (of the
   dominant component), ``crest_height`` [m], ``vessel_speed`` [m/s], ``vessel_heading_deg``,
@@ -62,7 +65,7 @@ from pathlib import Path
 import numpy as np
 
 from shiplanding.evaluate.conditions import condition_kwargs, episode_seed
-from shiplanding.evaluate.metrics import LANDING_FIGURES, episode_figures
+from shiplanding.evaluate.metrics import FORECAST_COLUMNS, LANDING_FIGURES, episode_figures, forecast_errors
 from shiplanding.evaluate.suites import scenario_parameters
 from shiplanding_env import Scenario, world_kwargs
 
@@ -70,7 +73,7 @@ SCENARIO_COLUMNS = tuple(Scenario().describe())
 EPISODE_COLUMNS = (
     "controller", "suite", "condition", "seed", "episode", "termination_reason", "success", "touched_deck", "on_pad",
     *LANDING_FIGURES, "time_to_land", "control_effort", "steps", "qp_failures", "ipopt_failures",
-    *SCENARIO_COLUMNS,
+    *FORECAST_COLUMNS, *SCENARIO_COLUMNS,
 )
 _TEXT_COLUMNS = {"controller", "suite", "condition", "termination_reason", "deck_model"}
 _BOOL_COLUMNS = {"success", "touched_deck", "on_pad"}
@@ -185,6 +188,7 @@ def run_task(task: Task) -> tuple[dict, dict]:
            **episode_figures(episode, QuadrotorParams()),
            "qp_failures": int(diagnostics.get("qp_failures", 0)),
            "ipopt_failures": int(diagnostics.get("ipopt_failures", 0)),
+           **forecast_errors(diagnostics.get("deck_forecasts"), scenario),
            **scenario_parameters(scenario)}
     solve = np.asarray(diagnostics.get("solve_times_ms", []), dtype=float)
     feedback = np.asarray(diagnostics.get("feedback_times_ms", []), dtype=float)
@@ -214,7 +218,8 @@ def error_row(task: Task) -> dict:
     columns describe the episode's scenario as in any row."""
     return {"controller": task.controller, "suite": task.suite, "condition": task.condition, "seed": task.seed,
             "episode": task.episode, "termination_reason": ERROR, "success": False, "touched_deck": False,
-            "on_pad": False, **dict.fromkeys(LANDING_FIGURES, math.nan), "time_to_land": math.nan,
+            "on_pad": False, **dict.fromkeys(LANDING_FIGURES, math.nan), **dict.fromkeys(FORECAST_COLUMNS, math.nan),
+            "time_to_land": math.nan,
             "control_effort": math.nan, "steps": 0, "qp_failures": 0, "ipopt_failures": 0,
             **scenario_parameters(task.scenario)}
 

@@ -13,6 +13,7 @@ from shiplanding import controllers
 from shiplanding.controllers.robust_nmpc import RobustNMPC, TranslationFilter
 from shiplanding.controllers.rollout import run_episode
 from shiplanding.evaluate.envelope import with_factor
+from shiplanding.evaluate.metrics import forecast_errors
 from shiplanding.evaluate.suites import make_suite
 from shiplanding_env.disturbances import ConstantWind, FixedAirframe
 
@@ -119,6 +120,28 @@ def test_lands_on_sensors_only_with_wind_and_mismatch(robust, env_id, suite):
         episode = run_episode(robust, scenario, env=env, seed=i)
         assert env.unwrapped.briefing().scenario is None  # it flew without the sea
         assert episode.landing is not None and episode.landing.success, episode.termination_reason
+        # it started its predictor from the vessel's log and scored its own forecasts: one per sample
+        assert robust.predictor.stage == "direct"
+        logged = episode.diagnostics["deck_forecasts"]
+        assert logged["leads"] == [0.5, 1.0, 2.0, 3.0] and len(logged["times"]) == len(episode.actions)
+        errors = forecast_errors(logged, scenario)
+        limit = 0.01 if suite == "paper" else 0.06  # the bench: 0.2 cm and 2.1 cm at 1 s
+        assert errors["forecast_rmse_1s"] < limit
+        if suite != "paper":  # an irregular sea is harder to forecast further ahead (the sinusoid is not)
+            assert errors["forecast_rmse_0.5s"] < errors["forecast_rmse_3s"]
+
+
+def test_forecast_errors_score_a_logged_forecast_against_the_true_sea():
+    scenario = make_suite("sea-state-2", 1, 10_000)[0]
+    times = np.arange(0.0, 5.0, 0.1)
+    truth = np.array([[scenario.deck.motion(t + lead)[0] for lead in (0.5, 1.0, 2.0, 3.0)] for t in times])
+    exact = forecast_errors({"leads": [0.5, 1.0, 2.0, 3.0], "times": times.tolist(), "heave": truth.tolist()},
+                            scenario)
+    assert all(abs(v) < 1e-12 for v in exact.values())
+    shifted = forecast_errors({"leads": [1.0], "times": times.tolist(), "heave": (truth[:, 1:2] + 0.03).tolist()},
+                              scenario)
+    assert shifted["forecast_rmse_1s"] == pytest.approx(0.03) and math.isnan(shifted["forecast_rmse_2s"])
+    assert all(math.isnan(v) for v in forecast_errors(None, scenario).values())
 
 
 def test_the_paper_nmpc_refuses_the_sensor_mode(paper_nmpc):
