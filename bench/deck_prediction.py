@@ -44,9 +44,8 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
-
 import gymnasium as gym
+import numpy as np
 
 from shiplanding.controllers.deck_predictor import DeckPredictor
 from shiplanding_env import world_kwargs
