@@ -38,7 +38,7 @@ def test_the_console_scripts_run_beside_a_foreign_evaluate(tmp_path):
     (tmp_path / "site" / "evaluate" / "__init__.py").write_text("raise ImportError('not ours')\n")
     env = {**os.environ, "PYTHONPATH": str(tmp_path / "site")}
     scripts = Path(sys.executable).parent
-    for script in ("shiplanding-evaluate", "shiplanding-train"):
+    for script in ("shiplanding-evaluate", "shiplanding-train", "shiplanding-sweep"):
         done = subprocess.run([str(scripts / script), "--help"], cwd=tmp_path, env=env, capture_output=True,
                               text=True, timeout=120)
         assert done.returncode == 0 and "usage: " + script in done.stdout, done.stderr
