@@ -489,20 +489,6 @@ def latest_checkpoint(out: Path) -> Path | None:
     return best
 
 
-def _cut_curve(path: Path, steps: int) -> None:
-    """Drop the learning-curve rows after ``steps``: they belong to the run being replaced by the resumed one."""
-    if not path.is_file():
-        return
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        fields, rows = reader.fieldnames, [r for r in reader if None not in r.values() and int(r["timesteps"]) <= steps]
-    with open(path.with_suffix(".tmp"), "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields)
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(path.with_suffix(".tmp"), path)
-
-
 def train_one(run: TrainRun) -> dict:
     """Train (or resume, or only re-evaluate) one run with one torch thread; returns its final evaluation.
 
@@ -526,8 +512,6 @@ def train_one(run: TrainRun) -> dict:
         checkpoint = latest_checkpoint(out)
         if checkpoint is None and out.exists():
             shutil.rmtree(out)  # started but nothing to resume from; the folder is this sweep's own
-        elif checkpoint is not None:
-            _cut_curve(out / "learning_curve.csv", json.loads((checkpoint / "agent.json").read_text())["timesteps"])
         command = f"shiplanding-train --config {shlex.quote(run.config_file)} --seed {run.seed} --out " \
                   f"{shlex.quote(run.out)}" + (f" --resume {shlex.quote(str(checkpoint))}" if checkpoint else "")
         ppo.train(config, out, resume=checkpoint, progress_bar=False, command=command)

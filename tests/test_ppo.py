@@ -1,5 +1,6 @@
 """PPO: config validation, a short training that saves/reloads/resumes, the shipped agent, bad files."""
 
+import csv
 import json
 import shutil
 
@@ -109,6 +110,33 @@ def test_resume_continues_from_a_checkpoint(short_run, tmp_path):
     config = load_config(config_path, total_timesteps=3072)
     final = train(config, tmp_path / "resumed", resume=checkpoint, progress_bar=False, command="test")
     assert json.loads((final / "agent.json").read_text())["timesteps"] == 3072
+
+
+def test_a_resumed_run_keeps_its_step_grid_its_curve_and_its_best(short_run, tmp_path):
+    """Resumed in its own folder from step 1024 (after the run had reached 2048): the curve loses the rows
+    after 1024 and gets them again from the new run, once each, on the same grid; best/ is the best agent
+    ever evaluated in the folder."""
+    from shiplanding.train.ppo import selection_score, train
+
+    root, config_path, _ = short_run
+    folder = tmp_path / "run"
+    shutil.copytree(root / "run", folder)
+    before = list(csv.DictReader(open(folder / "learning_curve.csv")))
+    assert [int(r["timesteps"]) for r in before] == [1024, 2048]
+    config = load_config(config_path, total_timesteps=3072)
+    train(config, folder, resume=folder / "checkpoints" / "step_1024", progress_bar=False, command="test")
+    after = list(csv.DictReader(open(folder / "learning_curve.csv")))
+    assert [int(r["timesteps"]) for r in after] == [1024, 2048, 3072]
+    assert after[0] == before[0]
+    assert sorted(p.name for p in (folder / "checkpoints").iterdir()) == ["step_1024", "step_2048", "step_3072"]
+
+    def score(r):
+        return selection_score({k: float(r[k]) for k in ("success_rate", "median_abs_impact_velocity")})
+
+    best_steps = json.loads((folder / "best" / "agent.json").read_text())["timesteps"]
+    best_score = max(score(r) for r in before + after)
+    candidates = {int(r["timesteps"]) for r in before + after if score(r) == best_score}
+    assert best_steps in candidates
 
 
 def test_shipped_agent_loads_and_acts_deterministically():

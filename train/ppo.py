@@ -10,7 +10,9 @@ Output folder layout (``--out``):
   median |peak height error|, mean return of each evaluation.
 * ``tb/``: TensorBoard logs. ``config.json``: the configuration used.
 
-Interrupting (Ctrl-C) saves ``last/`` before exiting.
+Interrupting (Ctrl-C) saves ``last/`` before exiting. A resumed run (``--resume checkpoints/step_<n>``) drops
+the learning-curve rows after step n, keeps evaluating and checkpointing on the same step grid, and replaces
+``best/`` only with an agent better than every one evaluated before.
 """
 
 from __future__ import annotations
@@ -92,7 +94,27 @@ def evaluate_agent(folder: Path, scenarios: list[Scenario]) -> dict:
     return result
 
 
-def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time: float):
+def resume_curve(path: Path, steps: int) -> float:
+    """Drop the learning-curve rows after ``steps`` (they belong to the run being replaced by the resumed one);
+    returns the best :func:`selection_score` of every row the file held, that of the agent in ``best/``
+    (-inf without rows)."""
+    if not path.is_file():
+        return -np.inf
+    with open(path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if None not in r.values() and "" not in r.values()]
+    scores = [selection_score({k: float(r[k]) for k in ("success_rate", "median_abs_impact_velocity")})
+              for r in rows]
+    kept = [r for r in rows if int(r["timesteps"]) <= steps]
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=CURVE_FIELDS)
+        writer.writeheader()
+        writer.writerows({k: r[k] for k in CURVE_FIELDS} for r in kept)
+    tmp.replace(path)
+    return max(scores, default=-np.inf)
+
+
+def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time: float, best: float = -np.inf):
     from stable_baselines3.common.callbacks import BaseCallback
 
     scenarios = evaluation_scenarios(config)
@@ -103,9 +125,16 @@ def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time
 
         def __init__(self) -> None:
             super().__init__()
-            self.best = -np.inf
+            self.best = best
             self.last_eval = 0
             self.last_checkpoint = 0
+
+        def _on_training_start(self) -> None:
+            # A resumed run goes on from its checkpoint's step: the next checkpoint and evaluation fall where an
+            # uninterrupted run would have put them.
+            steps = int(self.model.num_timesteps)
+            self.last_eval = steps - steps % config.eval_freq
+            self.last_checkpoint = steps - steps % config.checkpoint_freq
 
         def _save(self, folder: Path) -> Path:
             meta = {**metadata, "timesteps": int(self.num_timesteps),
@@ -162,12 +191,14 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
         model.set_env(venv)
         remaining = max(config.total_timesteps - model.num_timesteps, 0)
         reset_timesteps = False
+        best = resume_curve(out / "learning_curve.csv", int(model.num_timesteps))
     else:
         model = build_model(config, venv, tensorboard_log=str(out / "tb"))
         remaining = config.total_timesteps
         reset_timesteps = True
+        best = -np.inf
     start = time.perf_counter()
-    callback = _landing_callback(config, out, metadata, start)
+    callback = _landing_callback(config, out, metadata, start, best)
     try:
         model.learn(remaining, callback=callback, progress_bar=progress_bar, reset_num_timesteps=reset_timesteps,
                     tb_log_name="ppo")
