@@ -22,8 +22,10 @@ and adds what the paper's model-exact setting did not need:
   forecast in sensor mode), refined each sample; the landing reference is a glide path that crosses
   the predicted crest at the peak time descending at ``landing_speed``, so contact is certain despite
   forecast error and the impact speed is set by design.
-  A peak passed without touchdown is replaced by the next one at once, from where the quadrotor
-  is (it does not climb back to the hover altitude).
+  Until the target is inside the horizon it is searched again each sample (a forecast's far maxima
+  come and go). A peak passed without touchdown is replaced by the next one at once, from where the
+  quadrotor is; while that one is beyond the horizon the quadrotor waits ``wait_clearance`` above the
+  highest the deck will be in the next 3 s, not back at the hover altitude.
 """
 
 from __future__ import annotations
@@ -100,6 +102,9 @@ class RobustNMPC(SwitchedNMPC):
     model_error : white-acceleration intensity of the filter's model error, m/s^2 / sqrt(Hz): how far it
         trusts the nominal model's one-period prediction against the measurements.
     estimate_disturbance : False turns the disturbance estimate off (an ablation).
+    wait_clearance : after a crest passed without touchdown, the landing gear waits this far above the highest
+        the deck will be in the next 3 s (the forecast's in sensor mode), m, instead of climbing back to the
+        hover altitude: the next crest is then a short descent away.
     landing_speed : descent rate of the landing reference through the crest, m/s: the reference height
         crosses the predicted crest (less ``touchdown_margin``) at the peak time, so a forecast off by a
         few centimetres moves the touchdown by a fraction of a second, not into a hover above the deck.
@@ -107,7 +112,8 @@ class RobustNMPC(SwitchedNMPC):
 
     def __init__(self, *args, tilt_limit: float = math.radians(35.0), carrot: float = 1.5,
                  hover_clearance: float = 1.0, force_walk: float = 0.5, estimate_disturbance: bool = True,
-                 landing_speed: float = 0.15, model_error: float = 0.5, **kwargs) -> None:
+                 landing_speed: float = 0.15, model_error: float = 0.5, wait_clearance: float = 0.3,
+                 **kwargs) -> None:
         if not 0.05 <= tilt_limit <= 1.2:
             raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
         self.tilt_limit = tilt_limit
@@ -124,12 +130,17 @@ class RobustNMPC(SwitchedNMPC):
         if not force_walk > 0:
             raise ValueError(f"force_walk must be > 0 N/sqrt(s), got {force_walk!r}")
         self.carrot, self.hover_clearance = carrot, hover_clearance
+        if not wait_clearance > 0:
+            raise ValueError(f"wait_clearance must be > 0 m, got {wait_clearance!r}")
+        self.wait_clearance = wait_clearance
         self.privileged_noise = (0.02, 0.05)  # m, m/s the filter assumes where the env states no sensor model
         if not model_error > 0:
             raise ValueError(f"model_error must be > 0 m/s^2, got {model_error!r}")
         self.force_walk, self.estimate_disturbance, self.model_error = force_walk, estimate_disturbance, model_error
         self.sensor_mode = False
 
+    WAIT_LOOKAHEAD = 30
+    """Samples of deck forecast whose highest point sets the waiting altitude after a missed crest."""
     HEAVE_MEMORY = 30.0
     """s of the vessel's log before the episode whose highest heave sets the first hover altitude."""
 
@@ -159,6 +170,7 @@ class RobustNMPC(SwitchedNMPC):
         self.filter = TranslationFilter(self.quadrotor.mass, self.sample_time, *noise, self.force_walk,
                                         self.model_error)
         self._start_episode()
+        self._committed = False  # a target crest has been inside the horizon (the descent began)
         self._disturbance = np.zeros(3)
         self._x_prev: np.ndarray | None = None
         self._pad_xy = np.zeros(2)  # sensor mode: the pad's horizontal position in our frame (0 at t = 0)
@@ -256,6 +268,14 @@ class RobustNMPC(SwitchedNMPC):
         lead = min(max(time - self.time, 0.0), self.predictor.horizon)
         return self._deck_mean + float(self.predictor.forecast([lead])[0, 0])
 
+    def _deck_heights(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The deck's height and vertical rate at ``times`` (the forecast's in sensor mode)."""
+        if not self.sensor_mode:
+            deck = self.scenario.deck
+            return deck.heights(times), np.array([deck.motion(time)[1] for time in times])
+        leads = np.clip(times - self.time, 0.0, self.predictor.horizon)
+        return self._deck_mean + self.predictor.forecast(leads)[:, 0], self.predictor.heave_rate_forecast(leads)
+
     # --- switching ---------------------------------------------------------------------------
     def _is_aligned(self, x: np.ndarray, t: float) -> bool:
         xy, vxy = self._pad_track(np.array([t]))
@@ -270,9 +290,11 @@ class RobustNMPC(SwitchedNMPC):
             self._aligned = True
         if not self._aligned:
             return 1, -1, self.horizon + 1, 1.0
-        if self._target_peak is None or t > self._target_peak + 0.5 * self.sample_time:
-            # the first peak (or the next one, after a miss): far enough ahead to descend to it
-            after = self.min_descent_time if self._target_peak is None else self.sample_time
+        beyond = self._target_peak is not None and self._target_peak - t > self.horizon * self.sample_time
+        if self._target_peak is None or t > self._target_peak + 0.5 * self.sample_time or beyond:
+            # The first peak far enough ahead to descend to it, searched again each sample until it is inside the
+            # horizon (a forecast's far maxima come and go); after a miss, the next one from where we are.
+            after = self.sample_time if self._committed else self.min_descent_time
             self._target_peak = self._next_peak(after)
         elif self.sensor_mode:  # refine the target as the forecast sharpens
             refined = self._next_peak(max(self._target_peak - t - 0.4, 0.0))
@@ -282,6 +304,7 @@ class RobustNMPC(SwitchedNMPC):
             return 1, -1, self.horizon + 1, 1.0
         n_max = steps_to_peak(max(self._target_peak - t, 0.0), self.sample_time)
         g = gamma_of(self.horizon, n_max)
+        self._committed = self._committed or g >= 0
         return (2 if g >= 0 else 1), g, n_max, xi(g)
 
     def _references(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -291,6 +314,9 @@ class RobustNMPC(SwitchedNMPC):
         ref_b[0:2] = xy + self.virtual_point[:, None]
         ref_b[3:5] = vxy
         ref_b[2] = self._hover_altitude()
+        if self._committed:  # after a crest passed without touchdown: wait low over the deck for the next one
+            deck, _ = self._deck_heights(t + self.sample_time * np.arange(0, self.WAIT_LOOKAHEAD + 1))
+            ref_b[2] = np.minimum(ref_b[2], float(deck.max()) + self.quadrotor.gear_height + self.wait_clearance)
         x = self._x_prev
         if not self._aligned and x is not None:  # the carrot: a reference at most `carrot` metres away
             offset = ref_b[0:2, 0] - x[:2]

@@ -12,9 +12,11 @@ import pytest
 from shiplanding import controllers
 from shiplanding.controllers.robust_nmpc import RobustNMPC, TranslationFilter
 from shiplanding.controllers.rollout import run_episode
+from shiplanding.evaluate.conditions import condition_kwargs, episode_seed
 from shiplanding.evaluate.envelope import with_factor
 from shiplanding.evaluate.metrics import forecast_errors
 from shiplanding.evaluate.suites import make_suite
+from shiplanding_env import world_kwargs
 from shiplanding_env.disturbances import ConstantWind, FixedAirframe
 
 
@@ -94,7 +96,7 @@ def test_the_paper_episode_the_old_nmpc_misses_lands_on_the_peak_it_targets(robu
     finally:
         del robust._switching
     assert old.landing.success and old.times[-1] > 6.5
-    chosen = sorted({t for t in targets if t is not None})
+    chosen = sorted({round(t, 6) for t in targets if t is not None})  # searched again until in the horizon
     assert len(chosen) == 1  # committed once, never replaced: no missed peak
     assert new.landing.success and abs(new.times[-1] - chosen[0]) < 0.1
     assert new.times[-1] < old.times[-1] - 1.5
@@ -109,6 +111,8 @@ def test_bad_arguments_are_refused():
         RobustNMPC(landing_speed=-0.1)
     with pytest.raises(ValueError, match="naive"):
         RobustNMPC(wait_for_peak=False)
+    with pytest.raises(ValueError, match="wait_clearance"):
+        RobustNMPC(wait_clearance=0.0)
     assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
 
 
@@ -129,6 +133,20 @@ def test_lands_on_sensors_only_with_wind_and_mismatch(robust, env_id, suite):
         assert errors["forecast_rmse_1s"] < limit
         if suite != "paper":  # an irregular sea is harder to forecast further ahead (the sinusoid is not)
             assert errors["forecast_rmse_0.5s"] < errors["forecast_rmse_3s"]
+
+
+def test_after_a_missed_crest_it_waits_low_over_the_deck_and_lands_on_a_later_one(robust):
+    """Selection-seed episode 44 of sea state 3 on sensors: its first crest passes 4 cm under the gear. Before
+    the change the quadrotor climbed back to its hover altitude whenever the forecast's next maximum lay
+    beyond the horizon, and ran out of time; now it waits 0.3 m above the forecast deck."""
+    scenario = make_suite("sea-state-3", 45, 1_000_000)[44]
+    world = world_kwargs(scenario)
+    env = gym.make("ShipLanding-v0", **{**world, **condition_kwargs("sensors", world)})
+    episode = run_episode(robust, scenario, env=env, seed=episode_seed(1_000_000, 44))
+    assert episode.landing is not None and episode.landing.success, episode.termination_reason
+    heights = episode.states[:, 2] - episode.deck_heights
+    committed = np.flatnonzero(heights < 0.6)[0]  # the first descent
+    assert heights[committed:].max() < 1.0  # hover is 1 m above the highest heave: it never went back up
 
 
 def test_forecast_errors_score_a_logged_forecast_against_the_true_sea():
