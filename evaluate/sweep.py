@@ -542,11 +542,15 @@ def _train_results(runs: list[TrainRun], backend: str, jobs: int | None, address
         import multiprocessing
 
         pool = multiprocessing.get_context("spawn").Pool(jobs, _train_worker_init, (os.getpid(),), maxtasksperchild=1)
+        finished = False
         try:
             yield from pool.imap_unordered(train_one, runs)
-            pool.close()
+            finished = True
         finally:
-            pool.terminate()  # an interrupt: the runs resume from their checkpoints
+            if finished:
+                pool.close()
+            else:
+                pool.terminate()  # an interrupt: the runs resume from their checkpoints
             pool.join()
 
 

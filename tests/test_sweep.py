@@ -7,6 +7,8 @@ import csv
 import json
 import math
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -315,3 +317,15 @@ def test_latest_checkpoint_skips_one_cut_short(tmp_path):
     (tmp_path / "checkpoints" / "step_4096").mkdir()  # no agent.json: its save never finished
     assert sweep.latest_checkpoint(tmp_path).name == "step_2048"
     assert sweep.latest_checkpoint(tmp_path / "nothing") is None
+
+
+def test_a_process_pool_training_sweep_with_more_runs_than_workers_finishes(tmp_path):
+    """Five trainers on two worker processes (one per task, so the pool replaces its workers): the sweep ends
+    and writes its report. Terminating the pool after every run had finished could hang its join."""
+    config = _write(tmp_path, TRAIN.format(seeds="[1000000, 1000001, 1000002, 1000003, 1000004]").replace("2000", "1024"))
+    done = subprocess.run([sys.executable, "-m", "shiplanding.evaluate.sweep", "train", str(config), "--out",
+                           str(tmp_path / "out"), "--jobs", "2", "--no-progress"], capture_output=True, text=True,
+                          timeout=180)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert len(list((tmp_path / "out" / "train" / "default").glob("seed_*/final_eval.json"))) == 5
+    assert (tmp_path / "out" / "report.md").is_file()
