@@ -322,7 +322,8 @@ def test_latest_checkpoint_skips_one_cut_short(tmp_path):
 def test_a_process_pool_training_sweep_with_more_runs_than_workers_finishes(tmp_path):
     """Five trainers on two worker processes (one per task, so the pool replaces its workers): the sweep ends
     and writes its report. Terminating the pool after every run had finished could hang its join."""
-    config = _write(tmp_path, TRAIN.format(seeds="[1000000, 1000001, 1000002, 1000003, 1000004]").replace("2000", "1024"))
+    seeds = "[1000000, 1000001, 1000002, 1000003, 1000004]"
+    config = _write(tmp_path, TRAIN.format(seeds=seeds).replace("2000", "1024"))
     done = subprocess.run([sys.executable, "-m", "shiplanding.evaluate.sweep", "train", str(config), "--out",
                            str(tmp_path / "out"), "--jobs", "2", "--no-progress"], capture_output=True, text=True,
                           timeout=180)
