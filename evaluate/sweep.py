@@ -524,7 +524,7 @@ def train_one(run: TrainRun) -> dict:
 
 
 def _train_worker_init(parent_pid: int) -> None:
-    """A fresh (spawned) pool process: one OpenMP and one torch thread, gone with the sweep, Ctrl-C handled."""
+    """A fresh (spawned) trainer process: one OpenMP and one torch thread, gone with the sweep, Ctrl-C handled."""
     os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here (Ray sets it for its 1-CPU tasks)
     from shiplanding.evaluate import runner
 
@@ -539,19 +539,45 @@ def _train_results(runs: list[TrainRun], backend: str, jobs: int | None, address
         for run in runs:
             yield train_one(run)
     else:
-        import multiprocessing
+        yield from _process_train_results(runs, jobs or os.cpu_count() or 1)
 
-        pool = multiprocessing.get_context("spawn").Pool(jobs, _train_worker_init, (os.getpid(),), maxtasksperchild=1)
-        finished = False
-        try:
-            yield from pool.imap_unordered(train_one, runs)
-            finished = True
-        finally:
-            if finished:
-                pool.close()
-            else:
-                pool.terminate()  # an interrupt: the runs resume from their checkpoints
-            pool.join()
+
+def _train_process(run: TrainRun, parent_pid: int) -> None:
+    """One trainer in a fresh spawned process: one OpenMP and one torch thread, gone with the sweep."""
+    _train_worker_init(parent_pid)
+    train_one(run)
+
+
+def _process_train_results(runs: list[TrainRun], jobs: int):
+    """Each run in a process of its own, at most ``jobs`` at once; yields the final evaluations as they finish.
+
+    A process per run (not a ``multiprocessing.Pool`` with one task per child: its join hung at times after
+    the last run, once it had replaced its workers). An interrupt terminates the running trainers, which
+    resume from their checkpoints.
+    """
+    import multiprocessing
+    from multiprocessing.connection import wait as wait_for
+
+    context = multiprocessing.get_context("spawn")
+    queue, running = list(runs), {}
+    try:
+        while queue or running:
+            while queue and len(running) < jobs:
+                run = queue.pop(0)
+                process = context.Process(target=_train_process, args=(run, os.getpid()), daemon=False)
+                process.start()
+                running[process.sentinel] = (process, run)
+            for sentinel in wait_for(list(running)):
+                process, run = running.pop(sentinel)
+                process.join()
+                if process.exitcode != 0:
+                    raise RuntimeError(f"training {run.variant} seed {run.seed} failed (exit code {process.exitcode}; "
+                                       f"its traceback is above); --resume continues it from {run.out}")
+                yield json.loads((Path(run.out) / "final_eval.json").read_text())
+    finally:
+        for process, _ in running.values():
+            process.terminate()
+            process.join()
 
 
 def _ray_train_results(runs: list[TrainRun], jobs: int | None, address: str | None):
