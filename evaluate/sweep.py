@@ -532,7 +532,7 @@ def _train_worker_init(parent_pid: int) -> None:
 
 
 def _train_results(runs: list[TrainRun], backend: str, jobs: int | None, address: str | None):
-    """Final evaluation of each run as it finishes: in this process (one job), a pool of fresh processes, or Ray."""
+    """Final evaluation of each run as it finishes: in this process (one job), in fresh processes, or on Ray."""
     if backend == "ray":
         yield from _ray_train_results(runs, jobs, address)
     elif jobs == 1:
