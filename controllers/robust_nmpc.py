@@ -268,13 +268,12 @@ class RobustNMPC(SwitchedNMPC):
         lead = min(max(time - self.time, 0.0), self.predictor.horizon)
         return self._deck_mean + float(self.predictor.forecast([lead])[0, 0])
 
-    def _deck_heights(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The deck's height and vertical rate at ``times`` (the forecast's in sensor mode)."""
+    def _deck_heights(self, times: np.ndarray) -> np.ndarray:
+        """The deck's height at ``times`` (the forecast's in sensor mode), vectorised."""
         if not self.sensor_mode:
-            deck = self.scenario.deck
-            return deck.heights(times), np.array([deck.motion(time)[1] for time in times])
+            return self.scenario.deck.heights(times)
         leads = np.clip(times - self.time, 0.0, self.predictor.horizon)
-        return self._deck_mean + self.predictor.forecast(leads)[:, 0], self.predictor.heave_rate_forecast(leads)
+        return self._deck_mean + self.predictor.forecast(leads)[:, 0]
 
     # --- switching ---------------------------------------------------------------------------
     def _is_aligned(self, x: np.ndarray, t: float) -> bool:
@@ -315,7 +314,7 @@ class RobustNMPC(SwitchedNMPC):
         ref_b[3:5] = vxy
         ref_b[2] = self._hover_altitude()
         if self._committed:  # after a crest passed without touchdown: wait low over the deck for the next one
-            deck, _ = self._deck_heights(t + self.sample_time * np.arange(0, self.WAIT_LOOKAHEAD + 1))
+            deck = self._deck_heights(t + self.sample_time * np.arange(0, self.WAIT_LOOKAHEAD + 1))
             ref_b[2] = np.minimum(ref_b[2], float(deck.max()) + self.quadrotor.gear_height + self.wait_clearance)
         x = self._x_prev
         if not self._aligned and x is not None:  # the carrot: a reference at most `carrot` metres away

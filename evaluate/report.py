@@ -174,20 +174,19 @@ def plot_success_by_parameter(rows: list[dict], controllers: list[str], out: Pat
 
 def plot_forecast_errors(rows: list[dict], controllers: list[str], out: Path) -> Path | None:
     """RMS over the episodes of each episode's deck-heave forecast RMSE against the horizon, per controller that
-    forecasts (``forecast_rmse_*`` columns); None when none does."""
-    from shiplanding.evaluate.metrics import FORECAST_COLUMNS, FORECAST_LEADS
+    forecasts (``forecast_rmse_*`` columns, :func:`_forecast_rmse`); None when none does."""
+    from shiplanding.evaluate.metrics import FORECAST_LEADS
 
     curves = {}
     for name in controllers:
-        table = np.array([[r.get(c, math.nan) for c in FORECAST_COLUMNS] for r in rows if r["controller"] == name],
-                         dtype=float)
-        if table.size and np.isfinite(table).any():
-            curves[name] = 100.0 * np.sqrt(np.nanmean(np.square(table), axis=0))
+        rmse = _forecast_rmse([r for r in rows if r["controller"] == name])
+        if rmse:
+            curves[name] = [(lead, rmse[f"{lead:g}"]) for lead in FORECAST_LEADS if f"{lead:g}" in rmse]
     if not curves:
         return None
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
     for name, curve in curves.items():
-        ax.plot(FORECAST_LEADS, curve, marker="o", label=name)
+        ax.plot(*zip(*curve), marker="o", label=name)
     ax.set_xlabel("forecast horizon [s]")
     ax.set_ylabel("deck heave RMSE [cm]")
     ax.set_title("The controllers' own deck forecasts against the true sea", fontsize=10)
