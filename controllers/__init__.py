@@ -4,7 +4,11 @@
 * ``"naive"``: the same NMPC that descends as soon as it is aligned, with no peak timing.
 * ``"robust-nmpc"``: the NMPC with a disturbance estimate, a tilt bound and a sensor-only mode
   (:class:`controllers.robust_nmpc.RobustNMPC`).
-* ``"ppo"``: the shipped PPO agent (:class:`controllers.ppo.PPOController`; ``path=`` for another).
+* ``"ppo"``: the shipped PPO agent for the privileged observation (:class:`controllers.ppo.PPOController`;
+  ``path=`` for another).
+* ``"ppo-random"``: the shipped PPO agent trained on the ``random`` suite's wide distribution of seas and
+  vessel motions (privileged observation).
+* ``"ppo-sensors"``: the shipped PPO agent for the sensor observation (the ``-Sensors`` ids and conditions).
 """
 
 from shiplanding.controllers.base import Controller, available, make, register
@@ -36,9 +40,22 @@ def _ppo(**kwargs):
     return PPOController(**kwargs)
 
 
+def _shipped_ppo(name):
+    def factory(**kwargs):
+        from shiplanding.controllers.ppo import SHIPPED_AGENTS, PPOController
+
+        if "path" in kwargs:
+            raise ValueError(f"{name!r} is a shipped agent; for another agent use make('ppo', path=...)")
+        return PPOController(SHIPPED_AGENTS[name], **kwargs)
+
+    return factory
+
+
 register("nmpc", _nmpc)
 register("ppo", _ppo)
 register("naive", _naive)
 register("robust-nmpc", _robust_nmpc)
+register("ppo-random", _shipped_ppo("ppo-random"))
+register("ppo-sensors", _shipped_ppo("ppo-sensors"))
 
 __all__ = ["Controller", "available", "make", "register"]

@@ -3,7 +3,14 @@
 An agent is a folder with ``model.zip`` (SB3 PPO), ``vecnormalize.pkl`` (the observation
 normalisation statistics, SB3 ``VecNormalize``) and ``agent.json`` (format tag, the env
 id and ``env_kwargs`` it was trained with, and how it was trained). Loading it
-reproduces the policy exactly. The shipped agent lives in ``controllers/ppo_agent/``.
+reproduces the policy exactly. The shipped agents (:data:`SHIPPED_AGENTS`) live in ``controllers/ppo_agent/``
+and ``controllers/ppo_random_agent/`` (the paper's privileged observation) and
+``controllers/ppo_sensors_agent/`` (the sensor observation).
+
+The agent's world (its env id's registered arguments, then its ``env_kwargs``) fixes the observation it
+reads and the action mode it writes. A policy trained on a stack of the last ``frame_stack`` observations
+(SB3 ``VecFrameStack`` over the normalised observations, as rl-zoo3 stacks them) keeps that stack here, so
+such a controller follows one episode at a time.
 """
 
 from __future__ import annotations
@@ -19,13 +26,17 @@ import numpy as np
 from shiplanding.controllers.base import check_observation
 from shiplanding_env import ENV_IDS, Briefing, Scenario
 from shiplanding_env.briefing import as_briefing
-from shiplanding_env.observation import PRIVILEGED
-
-OBSERVATION_SIZE = PRIVILEGED.size
+from shiplanding_env.observation import OBSERVATIONS, ObservationSpec
 
 AGENT_FORMAT = "shiplanding-ppo-agent"
 AGENT_VERSION = 1
 SHIPPED_AGENT = Path(__file__).with_name("ppo_agent")
+SHIPPED_AGENTS = {"ppo": SHIPPED_AGENT, "ppo-random": Path(__file__).with_name("ppo_random_agent"),
+                  "ppo-sensors": Path(__file__).with_name("ppo_sensors_agent")}
+"""The shipped agents by controller name: the paper-distribution agent, the ``random``-suite agent (both read
+the privileged paper observation) and the sensor agent (irregular seas, wind, mismatch)."""
+ACTION_KEYS = ("action_mode", "normalize_actions")
+"""The env arguments that fix what an action means: the controller's ``env_kwargs``."""
 MODEL_FILE, NORMALIZATION_FILE, METADATA_FILE = "model.zip", "vecnormalize.pkl", "agent.json"
 
 
@@ -44,6 +55,21 @@ def save_agent(directory: str | Path, model, vec_normalize, metadata: dict) -> P
 
 def _fail(path: Path, expected: str) -> ValueError:
     return ValueError(f"{path}: {expected}")
+
+
+def agent_world(metadata: dict) -> dict:
+    """The env arguments the agent was trained under: its env id's registered ones, then its ``env_kwargs``."""
+    return {**ENV_IDS.get(str(metadata.get("env_id", "ShipLanding-v0")), {}), **dict(metadata.get("env_kwargs", {}))}
+
+
+def agent_observation(metadata: dict) -> tuple[str, ObservationSpec, int]:
+    """The observation mode the agent reads, its spec, and how many of the last observations it stacks."""
+    mode = agent_world(metadata).get("observation", "paper")
+    frames = (metadata.get("config") or {}).get("frame_stack", 1)
+    if mode not in OBSERVATIONS or not (isinstance(frames, int) and frames >= 1):
+        raise ValueError(f"agent metadata: observation {mode!r} / frame_stack {frames!r}; expected one of "
+                         f"{sorted(OBSERVATIONS)} and a positive integer")
+    return mode, OBSERVATIONS[mode], frames
 
 
 def load_agent(directory: str | Path):
@@ -77,9 +103,13 @@ def load_agent(directory: str | Path):
     except Exception as err:  # SB3 raises many kinds for a damaged archive
         reason = f"{type(err).__name__}: {err}"
         raise _fail(model_path, f"cannot be loaded as a stable-baselines3 PPO model ({reason})") from None
-    if model.observation_space.shape != (OBSERVATION_SIZE,) or model.action_space.shape != (4,):
+    try:
+        mode, spec, frames = agent_observation(metadata)
+    except ValueError as err:
+        raise _fail(meta_path, str(err)) from None
+    if model.observation_space.shape != (spec.size * frames,) or model.action_space.shape != (4,):
         raise _fail(model_path, f"spaces {model.observation_space.shape} -> {model.action_space.shape} do not match "
-                                f"ShipLanding-v0 ({OBSERVATION_SIZE},) -> (4,)")
+                                f"the agent's env ({frames} x {spec.size} {mode!r} observations,) -> (4,)")
     normalizer = None
     if metadata.get("normalized_observations", True):
         norm_path = directory / NORMALIZATION_FILE
@@ -91,32 +121,36 @@ def load_agent(directory: str | Path):
             _ = normalizer.obs_rms.mean, normalizer.obs_rms.var, normalizer.clip_obs, normalizer.epsilon
         except Exception as err:
             raise _fail(norm_path, f"not a VecNormalize file ({type(err).__name__}: {err})") from None
-        if np.shape(normalizer.obs_rms.mean) != (OBSERVATION_SIZE,):
+        if np.shape(normalizer.obs_rms.mean) != (spec.size,):
             raise _fail(norm_path, f"statistics of shape {np.shape(normalizer.obs_rms.mean)}, "
-                                   f"expected ({OBSERVATION_SIZE},)")
+                                   f"expected ({spec.size},)")
     return model, normalizer, metadata
 
 
 class PPOController:
     """Deterministic policy of a saved PPO agent, behind the controller interface.
 
-    ``env_kwargs`` (from the agent's metadata, e.g. ``{"action_mode": "attitude"}``) says
-    which ShipLanding-v0 action mode the returned actions are for; the rollout and the
-    evaluation harness build the env with it, on the same physical scenarios.
+    ``env_kwargs`` (the action arguments of the agent's world, e.g. ``{"action_mode": "attitude"}``) say
+    which action mode the returned actions are for; the rollout and the evaluation harness build the env
+    with them, on the same physical scenarios. The observation mode is the agent's too: ``reset`` refuses an
+    env whose briefing names another (the sensor agent in a privileged world, or the reverse).
     """
 
     def __init__(self, path: str | Path | None = None) -> None:
         self.path = Path(path) if path is not None else SHIPPED_AGENT
         self.model, normalizer, self.metadata = load_agent(self.path)
-        self.env_kwargs = dict(self.metadata.get("env_kwargs", {}))
+        world = agent_world(self.metadata)
+        self.env_kwargs = {k: world[k] for k in ACTION_KEYS if k in world}
+        self.observation, self.spec, self.frame_stack = agent_observation(self.metadata)
         if normalizer is None:
-            self._mean, self._scale = np.zeros(OBSERVATION_SIZE), np.ones(OBSERVATION_SIZE)
+            self._mean, self._scale = np.zeros(self.spec.size), np.ones(self.spec.size)
             self._clip = np.inf
         else:
             rms = normalizer.obs_rms
             self._mean = np.asarray(rms.mean, dtype=np.float64)
             self._scale = 1.0 / np.sqrt(np.asarray(rms.var, dtype=np.float64) + normalizer.epsilon)
             self._clip = float(normalizer.clip_obs)
+        self._stack: np.ndarray | None = None
         self.briefing: Briefing | None = None
 
     @property
@@ -124,29 +158,31 @@ class PPOController:
         """The registered id that alone makes the agent's env (``ShipLanding-Attitude-v0`` for the shipped
         agent, trained as ShipLanding-v0 with ``action_mode="attitude"``): for tools that take only an id."""
         trained_in = str(self.metadata.get("env_id", "ShipLanding-v0"))
-        if trained_in == "ShipLanding-v0":
-            for env_id, kwargs in ENV_IDS.items():
-                if kwargs == self.env_kwargs:
-                    return env_id
+        world = agent_world(self.metadata)
+        for env_id, kwargs in ENV_IDS.items():
+            if kwargs == world:
+                return env_id
         return trained_in
 
     def make_env(self, **kwargs) -> gym.Env:
-        """The env the agent's actions are for (the id and ``env_kwargs`` it was trained with), plus ``kwargs``."""
-        clash = sorted(set(kwargs) & set(self.env_kwargs))
+        """The env the agent was trained in (its id and ``env_kwargs``), plus ``kwargs``."""
+        fixed = dict(self.metadata.get("env_kwargs", {}))
+        clash = sorted(set(kwargs) & set(fixed))
         if clash:
-            raise ValueError(f"make_env: {clash} are fixed by the agent ({self.env_kwargs}); pass other kwargs only")
-        return gym.make(str(self.metadata.get("env_id", "ShipLanding-v0")), **self.env_kwargs, **kwargs)
+            raise ValueError(f"make_env: {clash} are fixed by the agent ({fixed}); pass other kwargs only")
+        return gym.make(str(self.metadata.get("env_id", "ShipLanding-v0")), **fixed, **kwargs)
 
     def reset(self, briefing: Briefing | Scenario) -> None:
-        """A learned policy reads only its observations; the briefing is kept for inspection.
+        """Check the env against the agent and start a new episode (an empty observation stack).
 
-        Raises ``ValueError`` when the briefing says the env's action space is not the agent's
-        (the shipped agent in ShipLanding-v0's torques would score 0 %).
+        Raises ``ValueError`` when the briefing says the env's action space or observation is not the
+        agent's (the shipped agent in ShipLanding-v0's torques would score 0 %).
         """
         briefing = as_briefing(briefing)
         briefing.require_action_space("PPOController", self.env_kwargs)
-        briefing.require_observation("PPOController", self.env_kwargs.get("observation", "paper"))
+        briefing.require_observation("PPOController", self.observation)
         self.briefing = briefing
+        self._stack = None
 
     def diagnostics(self) -> dict:
         return {}
@@ -155,9 +191,22 @@ class PPOController:
         """The observation as the policy saw it in training (VecNormalize's formula)."""
         return np.clip((observation - self._mean) * self._scale, -self._clip, self._clip).astype(np.float32)
 
+    def _stacked(self, normalized: np.ndarray) -> np.ndarray:
+        """The last ``frame_stack`` normalised observations, oldest first, zeros before the episode's first
+        (``VecFrameStack``'s layout)."""
+        if self._stack is None:
+            self._stack = np.zeros(self.spec.size * self.frame_stack, dtype=np.float32)
+        self._stack = np.roll(self._stack, -self.spec.size)
+        self._stack[-self.spec.size:] = normalized
+        return self._stack.copy()
+
     def act(self, observation: np.ndarray) -> np.ndarray:
-        """The deterministic action for one observation (18,), or actions (n, 4) for a batch (n, 18):
-        the policy is stateless, so one controller can serve many envs."""
-        observation = check_observation("PPOController", observation, batch=True)
-        action, _ = self.model.predict(self.normalize(observation), deterministic=True)
+        """The deterministic action for one observation, or actions (n, 4) for a batch (n, size) where the
+        policy reads one observation (stateless: one controller can serve many envs). An agent that stacks
+        observations follows one episode from ``reset``."""
+        observation = check_observation("PPOController", observation, batch=self.frame_stack == 1, spec=self.spec)
+        normalized = self.normalize(observation)
+        if self.frame_stack > 1:
+            normalized = self._stacked(normalized)
+        action, _ = self.model.predict(normalized, deterministic=True)
         return np.asarray(action, dtype=np.float64)

@@ -518,7 +518,8 @@ def train_one(run: TrainRun) -> dict:
     result = {"variant": run.variant, "seed": run.seed,
               "timesteps": json.loads((final / "agent.json").read_text())["timesteps"],
               "torch_threads": torch.get_num_threads(), "episodes": config.eval_episodes,
-              **ppo.evaluate_agent(final, ppo.evaluation_scenarios(config))}
+              **ppo.evaluate_agent(final, ppo.evaluation_scenarios(config), ppo.evaluation_world(config),
+                                   config.eval_seed)}
     _write_atomically(result_file, json.dumps(result, indent=2))
     return result
 

@@ -165,7 +165,8 @@ _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wav
     * ``scenario_sampler``: what ``reset`` draws scenarios from: a registered name
       (``shiplanding_env.samplers.available_samplers()``), a ``ScenarioSampler`` or a plain
       ``rng -> Scenario`` callable (default ``"paper-distribution"``).
-    * ``reward_weights``: :class:`~shiplanding_env.reward.RewardWeights` (the reward above).
+    * ``reward_weights``: :class:`~shiplanding_env.reward.RewardWeights` (the reward above), or a dict of
+      its fields (from a JSON config).
     * ``disturbance``: a :class:`~shiplanding_env.disturbances.Disturbance` (external wrench,
       observation noise, actuator effects; none in v0).
     * ``normalize_actions``: actions in [-1, 1] instead of physical units.
@@ -223,8 +224,11 @@ class ShipLandingEnv(gym.Env):
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if not isinstance(normalize_actions, bool):
             raise ValueError(f"normalize_actions must be True or False, got {normalize_actions!r}")
+        if isinstance(reward_weights, dict):
+            reward_weights = RewardWeights.from_dict(reward_weights)
         if reward_weights is not None and not isinstance(reward_weights, RewardWeights):
-            raise ValueError(f"reward_weights must be a RewardWeights, got {type(reward_weights).__name__}")
+            raise ValueError(f"reward_weights must be a RewardWeights or a dict of its fields, "
+                             f"got {type(reward_weights).__name__}")
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {sorted(OBSERVATIONS)}, got {observation!r}")
         if sensors is not None and not isinstance(sensors, SensorModel):

@@ -40,6 +40,9 @@ class RewardWeights:
     crash_penalty: float = 10.0
     water_penalty: float = 30.0
     """Touching the sea off the deck: the costliest way to end (PPO swooped low over the wave crests)."""
+    escape_penalty: float = 10.0
+    """Leaving the arena (more than 20 m away or up): ShipLanding-v0 charges it like a crash; on sensors, in
+    wind, PPO learnt to fly out within 4 s at this price rather than risk the water, and needs it higher."""
     impact_penalty: float = 5.0
     """Per m/s of |impact_velocity| (capped at ``impact_cap``), at touchdown on the pad."""
     impact_cap: float = 2.0
@@ -57,6 +60,15 @@ class RewardWeights:
             if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
                     and value >= 0):
                 raise ValueError(f"RewardWeights.{f.name} must be a finite number >= 0, got {value!r}")
+
+    @classmethod
+    def from_dict(cls, weights: dict) -> "RewardWeights":
+        """Weights from a mapping of field names (a JSON training config); unknown names are refused by name."""
+        known = [f.name for f in fields(cls)]
+        unknown = sorted(set(weights) - set(known))
+        if unknown:
+            raise ValueError(f"reward_weights: unknown weight(s) {unknown}; expected names from {known}")
+        return cls(**weights)
 
     def shaping_array(self) -> np.ndarray:
         """The potential's weights in the order the compiled observation reads them."""
@@ -89,6 +101,8 @@ def terminal_reward(reason: str | None, landing: Landing | None, weights: Reward
         return landing_reward(landing, weights)
     if reason == "water":
         return -weights.water_penalty
+    if reason == "arena":
+        return -weights.escape_penalty
     return -weights.crash_penalty
 
 

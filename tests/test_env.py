@@ -367,3 +367,37 @@ def test_reward_terms_sum_to_the_reward_and_weights_change_it():
     if rewards["v0"][1] == "water":
         assert rewards["v0"][2] == -30.0 and rewards["no_time"][2] == -5.0
     assert rewards["v0"][0] != rewards["no_time"][0]
+
+
+def test_leaving_the_arena_costs_the_escape_penalty_and_weights_come_from_a_dict():
+    """ShipLanding-v0 charges an arena exit like a crash (-10); ``escape_penalty`` sets it alone, also in the
+    native vector env, and a JSON config's dict of weights is checked by name where it enters."""
+    from gymnasium.vector import AutoresetMode
+
+    from shiplanding_env.vector import ShipLandingVectorEnv
+
+    ends = {}
+    for label, weights in (("v0", None), ("costly", {"escape_penalty": 30.0})):
+        env = make_raw_env(action_mode="attitude", reward_weights=weights)
+        env.reset(seed=3)
+        for _ in range(300):
+            _, _, terminated, _, info = env.step(np.array([0.2, 0.0, 0.0, 0.0]))  # climb: up and out
+            if terminated:
+                break
+        ends[label] = (info["termination_reason"], info["reward_terms"]["terminal"])
+        vec = ShipLandingVectorEnv(2, action_mode="attitude", reward_weights=weights,
+                                   autoreset_mode=AutoresetMode.SAME_STEP)
+        vec.reset(seed=3)
+        last = np.full(2, np.nan)
+        while np.isnan(last).any():
+            _, rewards, terminated, _, infos = vec.step(np.tile([0.2, 0.0, 0.0, 0.0], (2, 1)))
+            for i in np.flatnonzero(terminated & np.isnan(last)):
+                assert infos["final_info"]["termination_reason"][i] == "arena"
+                last[i] = rewards[i]
+        ends[label + "-vector"] = last
+    assert ends["v0"] == ("arena", -10.0) and ends["costly"] == ("arena", -30.0)
+    np.testing.assert_allclose(ends["costly-vector"] - ends["v0-vector"], -20.0, atol=1e-9)
+    with pytest.raises(ValueError, match=r"unknown weight\(s\) \['escape'\]"):
+        make_raw_env(reward_weights={"escape": 30.0})
+    with pytest.raises(ValueError, match="escape_penalty must be a finite number >= 0"):
+        make_raw_env(reward_weights={"escape_penalty": -1.0})

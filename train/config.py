@@ -45,6 +45,9 @@ class TrainConfig:
     eval_seed: int
     checkpoint_freq: int
     torch_threads: int
+    frame_stack: int
+    """The policy reads the last ``frame_stack`` (normalised) observations, oldest first (SB3 ``VecFrameStack``):
+    a history for the sensor observation, which has no time to the next peak."""
 
 
     def __post_init__(self) -> None:
@@ -100,8 +103,18 @@ class TrainConfig:
             raise ValueError(f"config key 'env_id' is {self.env_id!r}; expected one of {ids}")
         try:
             gym.make(self.env_id, **self.env_kwargs).close()
+            if self.vec_env == "native":
+                from shiplanding.train.vec_env import NativeVecEnv
+
+                NativeVecEnv(1, **self.world()).close()
         except (TypeError, ValueError) as err:
             raise ValueError(f"config keys 'env_id'/'env_kwargs' {self.env_id!r} {self.env_kwargs}: {err}") from None
+
+    def world(self) -> dict:
+        """The env arguments of the run: the registered ones of ``env_id``, then ``env_kwargs``."""
+        import shiplanding_env
+
+        return {**shiplanding_env.ENV_IDS.get(self.env_id, {}), **self.env_kwargs}
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -119,6 +132,7 @@ _INTEGER_RANGES = {
     "eval_episodes": (1, 100_000),
     "checkpoint_freq": (1, 10**11),
     "torch_threads": (1, os.cpu_count() or 1),
+    "frame_stack": (1, 64),
     "seed": (0, 2**32 - 1),  # SB3 seeds numpy's legacy generator, which takes 32 bits
     "eval_seed": (0, 2**63 - 1),
 }

@@ -44,20 +44,26 @@ def selection_score(result: dict) -> float:
     return result["success_rate"] - 0.1 * (speed if np.isfinite(speed) else 2.0)
 
 
-def make_training_env(config: TrainConfig, seed: int):
-    """``n_envs`` envs (native vectorised, or monitored copies in a DummyVecEnv), with VecNormalize."""
+def make_training_env(config: TrainConfig, seed: int, normalization: Path | None = None):
+    """``n_envs`` envs (native vectorised, or monitored copies in a DummyVecEnv), with VecNormalize (fresh, or
+    the statistics saved at ``normalization``), then the frame stack (rl-zoo3's order: stack what is
+    normalised)."""
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import VecNormalize
+    from stable_baselines3.common.vec_env import VecFrameStack, VecNormalize
 
     if config.vec_env == "native":
         from shiplanding.train.vec_env import NativeVecEnv
 
-        venv = NativeVecEnv(config.n_envs, seed=seed, **config.env_kwargs)
+        venv = NativeVecEnv(config.n_envs, seed=seed, **config.world())
     else:
         venv = make_vec_env(config.env_id, n_envs=config.n_envs, seed=seed, env_kwargs=dict(config.env_kwargs))
-    if config.normalize_observations or config.normalize_rewards:
+    if normalization is not None:
+        venv = VecNormalize.load(str(normalization), venv)
+    elif config.normalize_observations or config.normalize_rewards:
         venv = VecNormalize(venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards,
                             gamma=config.gamma)
+    if config.frame_stack > 1:
+        venv = VecFrameStack(venv, config.frame_stack)
     return venv
 
 
@@ -84,10 +90,18 @@ def evaluation_scenarios(config: TrainConfig) -> list[Scenario]:
     return seeded_scenarios(config.eval_episodes, config.eval_seed, config.env_id, **config.env_kwargs)
 
 
-def evaluate_agent(folder: Path, scenarios: list[Scenario]) -> dict:
-    """Success rate and landing figures of the agent saved in ``folder``."""
+def evaluation_world(config: TrainConfig) -> dict:
+    """What the training world adds to a scenario (observation, sensors, wind, mismatch): the run's env
+    arguments less the scenario sampler, since the held-out scenario is given."""
+    return {k: v for k, v in config.world().items() if k != "scenario_sampler"}
+
+
+def evaluate_agent(folder: Path, scenarios: list[Scenario], world: dict | None = None,
+                   first_seed: int = 0) -> dict:
+    """Success rate and landing figures of the agent saved in ``folder`` on ``scenarios`` in ``world``
+    (:func:`evaluation_world`), episode i's sensor and disturbance streams seeded with ``first_seed + i``."""
     controller = PPOController(folder)
-    episodes = [run_episode(controller, s) for s in scenarios]
+    episodes = [run_episode(controller, s, env_kwargs=world, seed=first_seed + i) for i, s in enumerate(scenarios)]
     summary = landing_summary(episodes)
     result = {key: summary[key] for key in CURVE_FIELDS if key in summary}
     result["mean_return"] = float(np.mean([e.rewards.sum() for e in episodes]))
@@ -148,7 +162,7 @@ def _landing_callback(config: TrainConfig, out: Path, metadata: dict, start_time
             if self.num_timesteps - self.last_eval >= config.eval_freq:
                 self.last_eval = self.num_timesteps
                 folder = self._save(out / "last")
-                result = evaluate_agent(folder, scenarios)
+                result = evaluate_agent(folder, scenarios, evaluation_world(config), config.eval_seed)
                 row = {"timesteps": self.num_timesteps, "wall_time_s": round(time.perf_counter() - start_time, 1),
                        **result}
                 new = not curve_path.exists()
@@ -172,7 +186,6 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
           command: str | None = None) -> Path:
     """Run (or resume) a training; returns the folder of the final agent."""
     import torch
-    from stable_baselines3.common.vec_env import VecNormalize
 
     out = Path(out)
     check_out(out, resuming=resume is not None)
@@ -182,17 +195,18 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
     metadata = {"env_id": config.env_id, "env_kwargs": dict(config.env_kwargs), "seed": config.seed,
                 "config": config.to_dict(),
                 "command": command or "shiplanding-train " + " ".join(shlex.quote(a) for a in sys.argv[1:])}
-    venv = make_training_env(config, config.seed)
     if resume is not None:
         model, _, _ = load_agent(resume)
         resume = Path(resume)
-        if isinstance(venv, VecNormalize):
-            venv = VecNormalize.load(str(resume / "vecnormalize.pkl"), venv.venv)
+        saved = resume / "vecnormalize.pkl"
+        venv = make_training_env(config, config.seed, saved if config.normalize_observations or
+                                 config.normalize_rewards else None)
         model.set_env(venv)
         remaining = max(config.total_timesteps - model.num_timesteps, 0)
         reset_timesteps = False
         best = resume_curve(out / "learning_curve.csv", int(model.num_timesteps))
     else:
+        venv = make_training_env(config, config.seed)
         model = build_model(config, venv, tensorboard_log=str(out / "tb"))
         remaining = config.total_timesteps
         reset_timesteps = True
