@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from shiplanding import controllers
-from shiplanding.controllers.ppo import SHIPPED_SENSOR_AGENT, PPOController, load_agent
+from shiplanding.controllers.ppo import PPOController, load_agent
 from shiplanding.controllers.rollout import run_episode
 from shiplanding.train.config import DEFAULT_CONFIG, load_config
 from shiplanding_env import Scenario
