@@ -53,6 +53,10 @@ class RewardWeights:
     """Per m/s of horizontal speed relative to the vessel (capped at ``slide_cap``), at touchdown on the
     pad: without it PPO learnt to swoop onto the pad at 2-4 m/s to catch the first peak."""
     slide_cap: float = 2.0
+    tilt_penalty: float = 0.0
+    """Per rad of ``relative_tilt`` (capped at ``tilt_cap``), at touchdown on the pad; 0 in ShipLanding-v0.
+    On the rolling deck the success bonus alone left PPO landing 12-16 deg off the deck normal."""
+    tilt_cap: float = 0.5
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -89,7 +93,8 @@ def landing_reward(landing: Landing, weights: RewardWeights = RewardWeights()) -
         return -weights.crash_penalty
     reward = (weights.landing_bonus - weights.impact_penalty * min(abs(landing.impact_velocity), weights.impact_cap)
               - weights.peak_height_penalty * min(landing.peak_height_error, weights.peak_height_cap)
-              - weights.slide_penalty * min(landing.horizontal_speed, weights.slide_cap))
+              - weights.slide_penalty * min(landing.horizontal_speed, weights.slide_cap)
+              - weights.tilt_penalty * min(landing.relative_tilt, weights.tilt_cap))
     return reward + (weights.success_bonus if landing.success else 0.0)
 
 

@@ -401,3 +401,16 @@ def test_leaving_the_arena_costs_the_escape_penalty_and_weights_come_from_a_dict
         make_raw_env(reward_weights={"escape": 30.0})
     with pytest.raises(ValueError, match="escape_penalty must be a finite number >= 0"):
         make_raw_env(reward_weights={"escape_penalty": -1.0})
+
+
+def test_the_touchdown_tilt_penalty_charges_the_relative_tilt_and_is_off_in_v0():
+    from shiplanding_env import Landing, RewardWeights
+    from shiplanding_env.reward import landing_reward
+
+    landing = Landing(time=3.0, peak_time_error=0.0, peak_height_error=0.0, impact_velocity=-0.2,
+                      horizontal_speed=0.1, offset=0.2, tilt=0.25, on_pad=True, success=False, relative_tilt=0.25)
+    v0 = landing_reward(landing)
+    assert v0 == pytest.approx(10.0 - 5 * 0.2 - 5 * 0.1)
+    assert landing_reward(landing, RewardWeights(tilt_penalty=20.0)) == pytest.approx(v0 - 20.0 * 0.25)
+    capped = Landing(**{**landing.to_dict(), "relative_tilt": 1.2})
+    assert landing_reward(capped, RewardWeights(tilt_penalty=20.0)) == pytest.approx(v0 - 20.0 * 0.5)

@@ -141,3 +141,33 @@ def test_an_agent_whose_metadata_names_another_layout_is_refused(stacked_run, tm
     (agent / "agent.json").write_text(json.dumps(meta))
     with pytest.raises(ValueError, match=r"3 x 18 'paper'"):
         load_agent(agent)
+
+
+@pytest.mark.parametrize("name, observation", [("ppo", "paper"), ("ppo-random", "paper"),
+                                               ("ppo-sensors", "sensors")])
+def test_the_shipped_agents_load_offline_small_and_say_their_world(name, observation):
+    from shiplanding.controllers.ppo import SHIPPED_AGENTS
+
+    folder = SHIPPED_AGENTS[name]
+    assert sum(f.stat().st_size for f in folder.iterdir()) < 5 * 1024 * 1024
+    controller = controllers.make(name)
+    assert controller.observation == observation and controller.env_kwargs == {"action_mode": "attitude"}
+    assert controller.metadata["config"]["eval_seed"] >= 1_000_000  # selected on selection seeds
+    if name != "ppo":  # make("ppo", path=...) loads any agent folder
+        with pytest.raises(ValueError, match="is a shipped agent"):
+            controllers.make(name, path=folder)
+
+
+def test_a_sweep_runs_each_shipped_agent_only_where_its_observation_is_given(tmp_path):
+    from shiplanding.evaluate import sweep
+
+    path = tmp_path / "grid.toml"
+    path.write_text('description = "agents"\n[evaluate]\ncontrollers = ["ppo-random", "ppo-sensors"]\n'
+                    'suites = ["random", "sea-state-3"]\nconditions = ["privileged", "sensors"]\nepisodes = 2\n'
+                    'seed = 20000\nunsupported = "skip"\n')
+    cells = {(c.suite, c.condition): c for c in sweep.load_config(path).evaluate.cells}
+    assert cells["random", "privileged"].controllers == ("ppo-random",)
+    assert "reads the 'sensors' observation" in cells["random", "privileged"].skipped["ppo-sensors"]
+    assert cells["sea-state-3", "sensors"].controllers == ("ppo-sensors",)
+    assert cells["random", "sensors"].controllers == ("ppo-sensors",)
+    assert "reads the 'paper' observation" in cells["sea-state-3", "privileged"].skipped["ppo-random"]

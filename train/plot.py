@@ -7,12 +7,23 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def _world(csv_path: Path) -> str:
+    """The run's env id and arguments, from the ``config.json`` beside its curve."""
+    config = csv_path.with_name("config.json")
+    if not config.is_file():
+        return "ShipLanding"
+    data = json.loads(config.read_text())
+    kwargs = ", ".join(f"{k}={v}" for k, v in data.get("env_kwargs", {}).items() if k != "reward_weights")
+    return data.get("env_id", "ShipLanding") + (f" ({kwargs})" if kwargs else "")
 
 
 def plot_curve(csv_path: Path, out: Path) -> Path:
@@ -34,7 +45,7 @@ def plot_curve(csv_path: Path, out: Path) -> Path:
     ax2.set_ylabel("median |v_imp| [m/s]", color="tab:red")
     ax2.set_ylim(bottom=0)
     wall = float(rows[-1]["wall_time_s"])
-    ax.set_title(f"PPO on ShipLanding-v0 (attitude actions), {wall / 60:.1f} min wall time", fontsize=10)
+    ax.set_title(f"PPO on {_world(csv_path)}, {wall / 60:.1f} min wall time", fontsize=10)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)

@@ -1,6 +1,6 @@
 """Pick the checkpoint to ship: evaluate every agent folder of a run on the selection seeds.
 
-    python -m shiplanding.train.select runs/ppo [--episodes 100] [--from-step 0] [--jobs 1] [--ship]
+    python -m shiplanding.train.select runs/ppo [--episodes 100] [--from-step 0] [--to-step N] [--jobs 1] [--ship NAME]
 
 Selection seeds are ``env.reset(seed=eval_seed + i)`` (1,000,000 + i by default), the same
 held-out seeds as the periodic evaluation, never the seeds used to report quality
@@ -41,6 +41,8 @@ def main(argv=None) -> None:
     parser.add_argument("--episodes", type=bounded_int(1, 100_000), default=100)
     parser.add_argument("--from-step", type=bounded_int(0, 10**11), default=0,
                         help="skip checkpoints saved before this many timesteps (early ones hover out the time limit)")
+    parser.add_argument("--to-step", type=bounded_int(0, 10**11), default=10**11,
+                        help="skip checkpoints saved after this many timesteps")
     parser.add_argument("--jobs", type=bounded_int(1, 64), default=1, help="checkpoints evaluated at once")
     parser.add_argument("--ship", nargs="?", const="ppo", choices=sorted(SHIPPED_AGENTS),
                         help="copy the best agent to the shipped agent of this controller name (default: ppo)")
@@ -52,7 +54,7 @@ def main(argv=None) -> None:
     if args.ship and mode != wanted:
         parser.error(f"--ship {args.ship}: that agent reads the {wanted!r} observation; this run's is {mode!r}")
     folders = sorted(args.run.glob("checkpoints/step_*"), key=lambda p: int(p.name.split("_")[1]))
-    folders = [f for f in folders if int(f.name.split("_")[1]) >= args.from_step]
+    folders = [f for f in folders if args.from_step <= int(f.name.split("_")[1]) <= args.to_step]
     folders += [args.run / name for name in ("best", "final") if (args.run / name / "model.zip").is_file()]
     results = []
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
