@@ -109,9 +109,9 @@ def _check_backend(args, parser) -> None:
 
 
 def _check_controllers_fit_the_suite(names: list[str], suite: str, condition: str, parser) -> None:
-    """A suite or condition of another world than the paper's (a rolling deck, the deck or sensor
-    observation) is refused for a controller that cannot run there (the paper's PPO agent reads the paper
-    observation; the paper NMPC needs the true sea), before any work."""
+    """A suite or condition is refused for a controller that cannot run there (the paper's PPO agents read
+    the paper observation, the sensor agent the sensor one; the paper NMPC needs the true sea), before any
+    work."""
     import gymnasium as gym
 
     from shiplanding import controllers
@@ -122,8 +122,6 @@ def _check_controllers_fit_the_suite(names: list[str], suite: str, condition: st
     scenario = make_suite(suite, 1, 0)[0]
     world = world_kwargs(scenario)
     kwargs = {**world, **condition_kwargs(condition, world)}
-    if not kwargs:
-        return
     for name in names:
         controller = controllers.make(name)
         env = gym.make("ShipLanding-v0", **kwargs, **controller.env_kwargs)
