@@ -155,14 +155,19 @@ class PPOController:
 
     @property
     def env_id(self) -> str:
-        """The registered id that alone makes the agent's env (``ShipLanding-Attitude-v0`` for the shipped
-        agent, trained as ShipLanding-v0 with ``action_mode="attitude"``): for tools that take only an id."""
-        trained_in = str(self.metadata.get("env_id", "ShipLanding-v0"))
+        """The registered id that alone makes an env the agent acts in, for tools that take only an id: its
+        world's, the reward weights and then the scenario sampler aside, which shape training but not what
+        the agent reads or writes (``ShipLanding-Attitude-v0`` for the paper agent, trained as ShipLanding-v0
+        with ``action_mode="attitude"``, and for ``ppo-random``, trained there on the random sampler)."""
         world = agent_world(self.metadata)
-        for env_id, kwargs in ENV_IDS.items():
-            if kwargs == world:
-                return env_id
-        return trained_in
+        for ignored in (("reward_weights",), ("reward_weights", "scenario_sampler")):
+            def strip(kwargs, ignored=ignored):
+                return {k: v for k, v in kwargs.items() if k not in ignored}
+
+            for env_id, kwargs in ENV_IDS.items():
+                if strip(kwargs) == strip(world):
+                    return env_id
+        return str(self.metadata.get("env_id", "ShipLanding-v0"))
 
     def make_env(self, **kwargs) -> gym.Env:
         """The env the agent was trained in (its id and ``env_kwargs``), plus ``kwargs``."""

@@ -153,6 +153,11 @@ def test_the_shipped_agents_load_offline_small_and_say_their_world(name, observa
     controller = controllers.make(name)
     assert controller.observation == observation and controller.env_kwargs == {"action_mode": "attitude"}
     assert controller.metadata["config"]["eval_seed"] >= 1_000_000  # selected on selection seeds
+    env_id = "ShipLanding-SeaState-Sensors-Attitude-v0" if observation == "sensors" else "ShipLanding-Attitude-v0"
+    assert controller.env_id == env_id  # the id alone gives an env it acts in
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    controller.reset(env.unwrapped.briefing())
     if name != "ppo":  # make("ppo", path=...) loads any agent folder
         with pytest.raises(ValueError, match="is a shipped agent"):
             controllers.make(name, path=folder)
