@@ -176,3 +176,14 @@ def test_a_sweep_runs_each_shipped_agent_only_where_its_observation_is_given(tmp
     assert cells["sea-state-3", "sensors"].controllers == ("ppo-sensors",)
     assert cells["random", "sensors"].controllers == ("ppo-sensors",)
     assert "reads the 'paper' observation" in cells["sea-state-3", "privileged"].skipped["ppo-random"]
+
+
+def test_select_refuses_to_ship_a_run_as_an_agent_of_another_observation(stacked_run, capsys):
+    """A sensor run shipped as the privileged ``ppo`` agent would be refused by every privileged env later;
+    ``--ship`` says so before evaluating anything."""
+    from shiplanding.train.select import main as select_main
+
+    _, final = stacked_run
+    with pytest.raises(SystemExit):
+        select_main([str(final.parent), "--episodes", "1", "--ship", "ppo"])
+    assert "--ship ppo: that agent reads the 'paper' observation; this run's is 'sensors'" in capsys.readouterr().err
