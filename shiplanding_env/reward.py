@@ -41,8 +41,9 @@ class RewardWeights:
     water_penalty: float = 30.0
     """Touching the sea off the deck: the costliest way to end (PPO swooped low over the wave crests)."""
     escape_penalty: float = 10.0
-    """Leaving the arena (more than 20 m away or up): ShipLanding-v0 charges it like a crash; on sensors, in
-    wind, PPO learnt to fly out within 4 s at this price rather than risk the water, and needs it higher."""
+    """Leaving the arena (more than 20 m away or up): ShipLanding-v0 charges it like a crash; on the sensor
+    observation PPO learnt to fly out within 4 s at this price rather than risk the water (30), so its
+    config sets 30."""
     impact_penalty: float = 5.0
     """Per m/s of |impact_velocity| (capped at ``impact_cap``), at touchdown on the pad."""
     impact_cap: float = 2.0

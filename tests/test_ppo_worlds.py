@@ -3,6 +3,7 @@ the checks that keep an agent out of an env whose observation or action space is
 
 import json
 import shutil
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -187,3 +188,16 @@ def test_select_refuses_to_ship_a_run_as_an_agent_of_another_observation(stacked
     with pytest.raises(SystemExit):
         select_main([str(final.parent), "--episodes", "1", "--ship", "ppo"])
     assert "--ship ppo: that agent reads the 'paper' observation; this run's is 'sensors'" in capsys.readouterr().err
+
+
+def test_a_stacked_run_resumes_with_its_stack_and_its_statistics(stacked_run, tmp_path):
+    from shiplanding.train.ppo import train
+
+    config, final = stacked_run
+    checkpoint = final.parent / "checkpoints" / "step_512"
+    resumed = train(replace(config, total_timesteps=1024), tmp_path / "resumed", resume=checkpoint,
+                    progress_bar=False, command="test")
+    model, normalizer, meta = load_agent(resumed)
+    assert meta["timesteps"] == 1024 and model.observation_space.shape == (3 * SENSORS.size,)
+    _, saved, _ = load_agent(checkpoint)
+    assert normalizer.obs_rms.count > saved.obs_rms.count  # the saved statistics went on being updated
