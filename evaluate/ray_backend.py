@@ -234,7 +234,10 @@ def results(todo: list[runner.Task], jobs: int | None, address: str | None) -> I
     finally:
         for ref in pending:
             try:
-                ray.cancel(ref)  # a running one gets KeyboardInterrupt; its worker lives on
+                # force: a running one's worker is killed. A KeyboardInterrupt instead can land inside an import
+                # (torch, at a worker's first episode) and leave the worker, which a shared cluster reuses, with a
+                # half-imported module that fails every later episode on it (seen in CI).
+                ray.cancel(ref, force=True)
             except Exception:  # already finished, or the cluster is gone
                 pass
         if connected:
