@@ -24,7 +24,7 @@ import gymnasium as gym
 import numpy as np
 
 from shiplanding.controllers.base import check_observation
-from shiplanding_env import ENV_IDS, Briefing, Scenario
+from shiplanding_env import ENV_IDS, Briefing, Scenario, id_world
 from shiplanding_env.briefing import as_briefing
 from shiplanding_env.observation import OBSERVATIONS, ObservationSpec
 
@@ -59,7 +59,7 @@ def _fail(path: Path, expected: str) -> ValueError:
 
 def agent_world(metadata: dict) -> dict:
     """The env arguments the agent was trained under: its env id's registered ones, then its ``env_kwargs``."""
-    return {**ENV_IDS.get(str(metadata.get("env_id", "ShipLanding-v0")), {}), **dict(metadata.get("env_kwargs", {}))}
+    return id_world(str(metadata.get("env_id", "ShipLanding-v0")), metadata.get("env_kwargs"))
 
 
 def agent_observation(metadata: dict) -> tuple[str, ObservationSpec, int]:
@@ -159,13 +159,11 @@ class PPOController:
         world's, the reward weights and then the scenario sampler aside, which shape training but not what
         the agent reads or writes (``ShipLanding-Attitude-v0`` for the paper agent, trained as ShipLanding-v0
         with ``action_mode="attitude"``, and for ``ppo-random``, trained there on the random sampler)."""
-        world = agent_world(self.metadata)
-        for ignored in (("reward_weights",), ("reward_weights", "scenario_sampler")):
-            def strip(kwargs, ignored=ignored):
-                return {k: v for k, v in kwargs.items() if k not in ignored}
-
+        world = {k: v for k, v in agent_world(self.metadata).items() if k != "reward_weights"}
+        for ignored in ((), ("scenario_sampler",)):
+            mine = {k: v for k, v in world.items() if k not in ignored}
             for env_id, kwargs in ENV_IDS.items():
-                if strip(kwargs) == strip(world):
+                if {k: v for k, v in kwargs.items() if k not in ignored} == mine:
                     return env_id
         return str(self.metadata.get("env_id", "ShipLanding-v0"))
 

@@ -23,7 +23,7 @@ __all__ = [
     "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
     "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
     "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
-    "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs",
+    "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs", "id_world",
     "sensor_world",
 ]
 __version__ = "0.1.0"
@@ -88,6 +88,12 @@ The ``-Sensors`` ids are the same seas seen through sensors only (:func:`sensor_
 readings and a late deck broadcast, wind with gusts and an airframe that differs from the nominal one;
 their controllers are briefed without the sea (:meth:`Briefing.public`).
 """
+
+def id_world(env_id: str, env_kwargs: dict | None = None) -> dict:
+    """The :class:`ShipLandingEnv` arguments of ``gym.make(env_id, **env_kwargs)``: the id's registered ones
+    (none for an id outside :data:`ENV_IDS`), then ``env_kwargs``."""
+    return {**ENV_IDS.get(env_id, {}), **(env_kwargs or {})}
+
 
 for _env_id, _env_kwargs in ENV_IDS.items():
     if _env_id not in registry:

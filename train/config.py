@@ -112,9 +112,9 @@ class TrainConfig:
 
     def world(self) -> dict:
         """The env arguments of the run: the registered ones of ``env_id``, then ``env_kwargs``."""
-        import shiplanding_env
+        from shiplanding_env import id_world
 
-        return {**shiplanding_env.ENV_IDS.get(self.env_id, {}), **self.env_kwargs}
+        return id_world(self.env_id, self.env_kwargs)
 
     def to_dict(self) -> dict:
         d = asdict(self)

@@ -45,9 +45,9 @@ def selection_score(result: dict) -> float:
 
 
 def make_training_env(config: TrainConfig, seed: int, normalization: Path | None = None):
-    """``n_envs`` envs (native vectorised, or monitored copies in a DummyVecEnv), with VecNormalize (fresh, or
-    the statistics saved at ``normalization``), then the frame stack (rl-zoo3's order: stack what is
-    normalised)."""
+    """``n_envs`` envs (native vectorised, or monitored copies in a DummyVecEnv), with VecNormalize where the
+    config asks for it (fresh, or the statistics saved at ``normalization``), then the frame stack (rl-zoo3's
+    order: stack what is normalised)."""
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecFrameStack, VecNormalize
 
@@ -57,11 +57,9 @@ def make_training_env(config: TrainConfig, seed: int, normalization: Path | None
         venv = NativeVecEnv(config.n_envs, seed=seed, **config.world())
     else:
         venv = make_vec_env(config.env_id, n_envs=config.n_envs, seed=seed, env_kwargs=dict(config.env_kwargs))
-    if normalization is not None:
-        venv = VecNormalize.load(str(normalization), venv)
-    elif config.normalize_observations or config.normalize_rewards:
-        venv = VecNormalize(venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards,
-                            gamma=config.gamma)
+    if config.normalize_observations or config.normalize_rewards:
+        venv = VecNormalize.load(str(normalization), venv) if normalization is not None else VecNormalize(
+            venv, norm_obs=config.normalize_observations, norm_reward=config.normalize_rewards, gamma=config.gamma)
     if config.frame_stack > 1:
         venv = VecFrameStack(venv, config.frame_stack)
     return venv
@@ -198,9 +196,7 @@ def train(config: TrainConfig, out: str | Path, resume: str | Path | None = None
     if resume is not None:
         model, _, _ = load_agent(resume)
         resume = Path(resume)
-        saved = resume / "vecnormalize.pkl"
-        venv = make_training_env(config, config.seed, saved if config.normalize_observations or
-                                 config.normalize_rewards else None)
+        venv = make_training_env(config, config.seed, resume / "vecnormalize.pkl")
         model.set_env(venv)
         remaining = max(config.total_timesteps - model.num_timesteps, 0)
         reset_timesteps = False
