@@ -46,7 +46,9 @@ def main() -> None:
         rows.append((f"SeaState-Attitude single env step(), M = {m} (hovering)", f"{r['step_per_s']:,.0f} steps/s",
                      f"reset() {r['reset_per_s']:,.0f} /s", None))
         rows.append((f"SeaState-Attitude native vector env, N = 1024, M = {m}",
-                     f"{r['vector_steps_per_s']:,.0f} steps/s", "autoresets included", None))
+                     f"{r['vector_steps_per_s']:,.0f} steps/s", "one episode, autoresets included", None))
+        rows.append((f"SeaState (torques) native vector env, N = 1024, M = {m}",
+                     f"{r['vector_torques_steps_per_s']:,.0f} steps/s", "one episode, autoresets included", None))
     rows.append(("SeaState step time per wave component (fit over M)", f"{sea['per_component_us']:.3f} us",
                  f"fixed {sea['fixed_us']:.2f} us", None))
     rti, ipopt = n["rti"], n["ipopt"]

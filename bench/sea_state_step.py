@@ -1,12 +1,14 @@
 """Step throughput of the irregular-sea world (ShipLanding-SeaState-Attitude-v0) against the number of
 wave components M, single env and native vector env.
 
-The quadrotor is commanded to hover (attitude action 0: thrust m g, level), so episodes run to the
-time limit, close above the waves where the contact test must evaluate the sea and the deck; random
-actions would end them within a few steps and time resets instead. Printed, as medians over repeats:
-single-env ``step()`` calls per s (resets timed apart), resets per s (the Python ``SeaStateSampler``:
-spectrum draw, RAO evaluation, the episode's crest), the native vector env's env-steps per s with
-its autoresets, and the cost per component (the slope of step time over M).
+The quadrotor is commanded to hover (attitude action 0: thrust m g, level; in the torque-mode id
+ShipLanding-SeaState-v0 the thrust m g, which drifts), so episodes last until the time limit or until
+the vessel has sailed out of the arena, close above the waves; random actions would end them within a
+few steps and time resets instead. Printed, as medians over
+repeats: single-env ``step()`` calls per s (resets timed apart), resets per s (``SeaStateSampler.sample``:
+spectrum draw, RAO evaluation, the episode's crest, the Scenario's objects), the native vector env's
+env-steps per s over 300 steps (one episode: every env's autoreset, by ``SeaStateSampler.prepare``, falls
+inside the window) in both action modes, and the cost per component (the slope of step time over M).
 
     python -m bench.sea_state_step [--components 16,32,64] [--steps 20000] [--repeats 3] [--vector 1024]
 """
@@ -23,9 +25,13 @@ import numpy as np
 import shiplanding_env  # noqa: F401
 from bench.env_step import time_steps
 from shiplanding.evaluate.flags import bounded_int
+from shiplanding_env.params import GRAVITY, QuadrotorParams
 from shiplanding_env.samplers import SeaStateSampler
 
 ENV_ID = "ShipLanding-SeaState-Attitude-v0"
+TORQUES_ID = "ShipLanding-SeaState-v0"
+HOVER = {ENV_ID: np.zeros(4), TORQUES_ID: np.array([QuadrotorParams().mass * GRAVITY, 0.0, 0.0, 0.0])}
+"""The hovering action of each id: attitude 0 (thrust m g, level), or the torque mode's thrust m g."""
 
 
 def measure_single(components: int, steps: int, seed: int) -> tuple[float, float]:
@@ -37,17 +43,18 @@ def measure_single(components: int, steps: int, seed: int) -> tuple[float, float
     return step_rate, reset_rate
 
 
-def measure_vector(components: int, num_envs: int, seconds: float, seed: int) -> float:
-    """Env-steps per second of the native vector env, hovering, autoresets included."""
-    env = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode="vector_entry_point",
+def measure_vector(env_id: str, components: int, num_envs: int, steps: int, seed: int) -> float:
+    """Env-steps per second of the native vector env, hovering, over ``steps`` vector steps (at least one
+    episode, 300 steps: every env's reset falls inside the window, so the rate is the steady state's,
+    resets included)."""
+    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                        scenario_sampler=SeaStateSampler(components=components))
     env.reset(seed=seed)
-    hover = np.zeros((num_envs, 4))
+    hover = np.tile(HOVER[env_id], (num_envs, 1))
     env.step(hover)
-    steps, start = 0, time.perf_counter()
-    while time.perf_counter() - start < seconds:
+    start = time.perf_counter()
+    for _ in range(steps):
         env.step(hover)
-        steps += 1
     rate = steps * num_envs / (time.perf_counter() - start)
     env.close()
     return rate
@@ -61,8 +68,9 @@ def run(components=(16, 32, 64), steps: int = 20_000, repeats: int = 3, vector: 
         results[m] = {"step_per_s": statistics.median(s[0] for s in singles),
                       "reset_per_s": statistics.median(s[1] for s in singles)}
         if vector:
-            results[m]["vector_steps_per_s"] = statistics.median(
-                measure_vector(m, vector, seconds=3.0, seed=r) for r in range(repeats))
+            for key, env_id in (("vector_steps_per_s", ENV_ID), ("vector_torques_steps_per_s", TORQUES_ID)):
+                results[m][key] = statistics.median(
+                    measure_vector(env_id, m, vector, steps=300, seed=r) for r in range(repeats))
     if len(components) > 1:
         ms = np.array(components, dtype=float)
         micros = np.array([1e6 / results[m]["step_per_s"] for m in components])
@@ -90,7 +98,8 @@ def main() -> None:
         r = results[m]
         line = f"  M={m:<4} step() {r['step_per_s']:>10,.0f} steps/s   reset() {r['reset_per_s']:>7,.0f} resets/s"
         if "vector_steps_per_s" in r:
-            line += f"   vector N={args.vector} {r['vector_steps_per_s']:>10,.0f} env-steps/s"
+            line += (f"   vector N={args.vector}: attitude {r['vector_steps_per_s']:>9,.0f}, torques "
+                     f"{r['vector_torques_steps_per_s']:>9,.0f} env-steps/s")
         print(line)
     if "per_component_us" in results:
         print(f"  step time = {results['fixed_us']:.2f} us + {results['per_component_us']:.3f} us per component")

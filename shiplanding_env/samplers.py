@@ -19,18 +19,20 @@ from collections.abc import Callable
 import numpy as np
 
 from shiplanding_env.dynamics import PITCH, ROLL, YAW, X, Y, Z
-from shiplanding_env.scenario import Scenario, StartState, deck_and_crest
-from shiplanding_env.sea import RaoDeck, Vessel, WaveSlopeDeck
+from shiplanding_env.scenario import CREST_HORIZON, Scenario, StartState, remember_deck
+from shiplanding_env.sea import DeckMotion, RaoDeck, Vessel, WaveSlopeDeck
 from shiplanding_env.world import (
     HEADER_SIZE,
     W_CREST,
     W_DECK_OFFSET,
     W_EPISODE_CREST,
     W_HEADING,
+    W_PERIOD,
     W_VESSEL_VX,
     W_VESSEL_VY,
     finish_header,
     set_component,
+    world_size,
 )
 
 
@@ -242,6 +244,7 @@ class SeaStateSampler(ScenarioSampler):
         self.codes, self.components, self.deck = codes, components, deck
         self.max_components = components
         self._deck_model = RaoDeck() if deck == "rao" else WaveSlopeDeck()
+        self._rao_tables = None  # the RAO table's arrays for prepare(), on first use
 
     def __repr__(self) -> str:
         return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r})"
@@ -252,15 +255,93 @@ class SeaStateSampler(ScenarioSampler):
         code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
         spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
         sea = SpectralSea.draw(spectrum, self.components, rng)
-        speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
-        vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                        deck_offset=DECK_HEIGHT)
-        _, crest = deck_and_crest(sea, vessel, self._deck_model)
+        vessel = self._vessel(rng)
         start = _hover_start(rng)
+        # The world (gear height 0, as DeckMotion packs it) and crest by the compiled code prepare() runs, so
+        # the single env, the vector env and the Scenario share one world, bit for bit.
+        world, state = np.zeros(world_size(self.components)), np.zeros(12)
+        crest = self._fill(sea.arrays, vessel, spectrum, 0.0, start, world, state)
+        world[W_EPISODE_CREST] = 0.0
+        remember_deck(sea, vessel, self._deck_model, DeckMotion.from_world(sea, vessel, self._deck_model, world),
+                      crest)
         x, y, lift = *start["quad_position"][:2], start["quad_position"][2] - 2.0  # U(0, 1)
         reference = crest + 1.0
         return Scenario(sea=sea, vessel=vessel, deck_model=self._deck_model, reference_altitude=reference,
                         start=StartState(position=(x, y, reference + 0.5 + lift), attitude=start["quad_attitude"]))
+
+    @staticmethod
+    def _vessel(rng: np.random.Generator) -> Vessel:
+        speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
+        return Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
+                      deck_offset=DECK_HEIGHT)
+
+    def _fill(self, components, vessel: Vessel, spectrum, gear_height: float, start: dict, world: np.ndarray,
+              state: np.ndarray) -> float:
+        """Write the world array (with ``gear_height``) and the initial state of these parts in place, compiled
+        (:mod:`shiplanding_env.sea_state_reset`); return the episode's crest."""
+        from shiplanding_env import sea_state_reset as fast
+
+        rao_response, fill_world, _ = fast.compiled()
+        kx, ky = components.kx, components.ky
+        if self.deck == "rao":
+            if self._rao_tables is None:
+                self._rao_tables = fast.response_tables(self._deck_model.rao_table())
+            response = np.empty((kx.shape[0], 6))
+            rao_response(kx, ky, *vessel.velocity, vessel.heading, *self._rao_tables, response)
+        else:
+            response = fast.wave_slope_response(kx, ky, vessel.heading)
+        (x, y, altitude), attitude = start["quad_position"], start["quad_attitude"]
+        return fill_world(world, state, kx, ky, components.amplitude, components.phase,
+                          np.array([*vessel.position, *vessel.velocity, vessel.deck_offset, vessel.deck_radius,
+                                    vessel.pad_radius, vessel.heading]),
+                          response, spectrum.hs, spectrum.tp, float(gear_height), CREST_HORIZON, 0.05,
+                          np.array([x, y, altitude - 2.0, *attitude]))
+
+    def prepare(self, rng: np.random.Generator, gear_height: float, world: np.ndarray, state: np.ndarray):
+        """The next scenario's world array (``Scenario.world_array(gear_height)``) and initial state, in place,
+        drawing from ``rng`` exactly what :meth:`sample` draws; returns a :class:`PreparedScenario` that builds
+        the :class:`Scenario` itself when asked (``scenario()``).
+
+        The native vector env's resets: the draws and the spectrum's arithmetic in Python, with no object
+        per component; the RAO lookup, the packing and the crest search by the same compiled code as
+        :meth:`sample`'s, so the world is the Scenario's bit for bit. A draw that :meth:`sample` would refuse
+        is refused the same way.
+        """
+        from shiplanding_env import sea_state_reset as fast
+        from shiplanding_env.spectra import SpectralComponents, sea_state
+
+        token = PreparedScenario(self, rng)
+        code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
+        spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
+        m = self.components
+        u_frequency, u_direction, phase = rng.random(m), rng.random(m), rng.uniform(0.0, 2 * math.pi, m)
+        kx, ky, amplitude, phase = spectrum.components_from_uniforms(u_frequency, u_direction, phase)
+        vessel = self._vessel(rng)
+        start = _hover_start(rng)
+        components = SpectralComponents.__new__(SpectralComponents)  # the arrays, unvalidated: sample() validates
+        for name, value in (("kx", kx), ("ky", ky), ("amplitude", amplitude), ("phase", phase)):
+            object.__setattr__(components, name, value)
+        crest = self._fill(components, vessel, spectrum, gear_height, start, world, state)
+        if not (np.isfinite(world[W_PERIOD]) and world[W_PERIOD] <= 60.0 and crest + 1.0 <= 15.0
+                and fast.compiled()[2](world) <= 20.0):
+            token.scenario()  # sample()'s refusal, with its message
+        return token
+
+
+class PreparedScenario:
+    """A scenario :meth:`SeaStateSampler.prepare` drew, kept as the generator state it was drawn from: the
+    :class:`Scenario` (what ``sample`` returns for that state) is built on the first ``scenario()`` call."""
+
+    def __init__(self, sampler: SeaStateSampler, generator: np.random.Generator) -> None:
+        self.sampler, self._scenario = sampler, None
+        self.bit_generator, self.generator_state = type(generator.bit_generator), generator.bit_generator.state
+
+    def scenario(self) -> Scenario:
+        if self._scenario is None:
+            rng = np.random.Generator(self.bit_generator(0))
+            rng.bit_generator.state = self.generator_state
+            self._scenario = self.sampler.sample(rng)
+        return self._scenario
 
 
 DECK_HEIGHT = 0.40

@@ -68,8 +68,14 @@ def deck_and_crest(sea: Sea, vessel: Vessel, deck_model: DeckModel) -> tuple[Dec
     if deck.is_single_wave_float:  # resets of the paper's world: nothing to search, nothing to keep
         return deck, deck.crest_height
     crest = deck.highest(CREST_HORIZON)
-    _LAST_DECK[:] = [sea, vessel, deck_model, deck, crest]
+    remember_deck(sea, vessel, deck_model, deck, crest)
     return deck, crest
+
+
+def remember_deck(sea: Sea, vessel: Vessel, deck_model: DeckModel, deck: DeckMotion, crest: float) -> None:
+    """Make :func:`deck_and_crest` of these very parts return ``deck`` and ``crest`` (a sampler that built them
+    itself hands them to the Scenario it then constructs)."""
+    _LAST_DECK[:] = [sea, vessel, deck_model, deck, crest]
 
 
 @dataclass(frozen=True)

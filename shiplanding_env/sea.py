@@ -387,8 +387,19 @@ class DeckMotion:
             sea = WaveComponents((sea,))
         if not isinstance(sea, Sea):
             raise ValueError(f"DeckMotion needs a Sea or MonochromaticWave, got {type(sea).__name__}")
-        self.sea, self.vessel, self.deck = sea, vessel, deck or PointFloatDeck()
-        self.world = pack_world(sea, vessel, self.deck, 0.0)
+        self._set(sea, vessel, deck or PointFloatDeck(), pack_world(sea, vessel, deck or PointFloatDeck(), 0.0))
+
+    @classmethod
+    def from_world(cls, sea: Sea, vessel: Vessel, deck: DeckModel, world: np.ndarray) -> DeckMotion:
+        """The deck motion of these parts with their world array already packed (gear height 0), e.g. by the
+        compiled sea-state sampler (:mod:`shiplanding_env.sea_state_reset`), which packs what
+        :func:`pack_world` would to round-off."""
+        motion = cls.__new__(cls)
+        motion._set(sea, vessel, deck, world)
+        return motion
+
+    def _set(self, sea: Sea, vessel: Vessel, deck: DeckModel, world: np.ndarray) -> None:
+        self.sea, self.vessel, self.deck, self.world = sea, vessel, deck, world
         self._motion = np.zeros(W.DECK_MOTION_SIZE)
         self._functions = None
         period = self.encounter_period
@@ -444,19 +455,17 @@ class DeckMotion:
         return int(self.world[W.W_COMPONENTS]) == 1 and self.deck.kind == W.DECK_POINT_FLOAT
 
     def highest(self, duration: float, step: float = 0.05) -> float:
-        """Highest pad-centre height over [0, duration] s, sampled every ``step`` s (numpy, one pass).
+        """Highest pad-centre height over [0, duration] s, sampled every ``step`` s and refined around the
+        largest (compiled, :func:`shiplanding_env.world.highest_pad`).
 
         For the paper's deck it is the crest, ``deck_offset + A``, exactly; an irregular sea's crest
         bound ``sum_j a_j`` is far above what one episode sees (about 1.9 Hs for 64 components).
         """
         if self.is_single_wave_float:
             return self.crest_height
-        times = np.arange(0.0, duration + step, step)
-        heights = self.heights(times)
-        best = int(np.argmax(heights))
-        # Refine the sampled maximum on a 50x finer grid around it.
-        fine = np.linspace(times[max(best - 1, 0)], times[min(best + 1, len(times) - 1)], 101)
-        return float(max(heights[best], self.heights(fine).max()))
+        from shiplanding_env.simulator import WORLD
+
+        return float(WORLD["highest_pad"](self.world, float(duration), float(step)))
 
     def heights(self, times) -> np.ndarray:
         """Pad-centre heights at the given times (vectorised over times and components)."""

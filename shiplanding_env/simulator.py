@@ -108,13 +108,15 @@ def _compile_all(functions: dict, extra: dict | None = None) -> dict:
 
 _WORLD_FUNCTIONS = ("world_size", "set_component", "set_response", "_response_bounds", "finish_header",
                     "vessel_position", "component_phase", "sea_elevation", "_linear_response", "_pad",
-                    "deck_height", "deck_attitude", "deck_plane", "deck_surface", "deck_motion", "_heave_rate",
-                    "time_to_next_peak")
+                    "deck_height", "deck_attitude", "deck_plane", "deck_surface", "deck_motion", "_pad_heave_rate",
+                    "_heave_rate", "_rotated_heave_rate", "time_to_next_peak", "peak_heave_rate",
+                    "surface_rate_bounds", "pad_heights_on_grid", "highest_pad")
 WORLD = _compile_all({name: getattr(_world_module, name) for name in _WORLD_FUNCTIONS})
 """The compiled functions of :mod:`shiplanding_env.world`, by name."""
 vessel_position, sea_elevation = WORLD["vessel_position"], WORLD["sea_elevation"]
 deck_surface, deck_motion, time_to_next_peak = WORLD["deck_surface"], WORLD["deck_motion"], WORLD["time_to_next_peak"]
 deck_plane, deck_height = WORLD["deck_plane"], WORLD["deck_height"]
+_pad, surface_rate_bounds = WORLD["_pad"], WORLD["surface_rate_bounds"]
 
 _derivative = numba.njit(inline="always", **_JIT)(state_derivative)
 
@@ -147,9 +149,10 @@ OBSERVE_PAPER, OBSERVE_DECK, OBSERVE_SENSORS = 0, 1, 2
 """Observation kinds (``M_OBSERVATION``): ShipLanding-v0's, the irregular-sea ids' privileged deck one, and
 the sensor-only one."""
 
-WORK_SIZE = 80
+WORK_SIZE = 98
 """Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing), and the few
-that carry over from one step to the next (the peak cache, the noise counter, the rotors' state)."""
+that carry over from one step to the next (the peak cache, the noise counter, the rotors' state, the contact
+anchor)."""
 _LAGGED = 52  # work[52:56]: the rotors' mean input over a substep (lagging rotors)
 _MOTION = 56  # work[56:67]: deck motion scratch of observe
 PEAK_CACHE = 68
@@ -159,6 +162,14 @@ NOISE_COUNT = 72
 """work[72]: how many sensor observations this episode has drawn (the noise generator's counter)."""
 ROTORS = 76
 """work[76:80]: the input the lagging rotors deliver now (NaN: the episode's first, taken as commanded)."""
+ANCHOR = 80
+"""work[80:90]: the contact anchors the deck and sensor observations leave, from which :func:`contact_gap`
+bounds the gap without evaluating the sea. work[80:83]: the deck's, at time work[80] (NaN: none): the pad
+centre's height and the deck's tilt angle. work[83:88]: the water's, at time work[83] (NaN: none): the
+quadrotor's x and y, the horizontal length of its gear offset and the water's height under the gear.
+work[88:92]: the world's surface rate bounds (:func:`~shiplanding_env.world.surface_rate_bounds`; NaN: not
+computed yet this episode)."""
+_PLANE = 92  # work[92:98]: the deck plane (pad centre, unit normal) observe evaluated with the deck motion
 
 
 def model_array(params: QuadrotorParams, control_period: float, substeps: int, mode: int, gains, limits,
@@ -206,28 +217,83 @@ def _rk4(x, u, c, w, h, out, tmp):
 
 
 @numba.njit(**_JIT)
-def contact_gap(x, t, world):
+def contact_gap(x, t, world, work=None):
     """Height of the landing gear above the surface under it, and which surface that is.
 
     Far above the highest possible surface (the crest of deck or water) the exact gap is
-    not needed: a positive lower bound is returned without any trigonometry.
+    not needed: a positive lower bound is returned without any trigonometry. With ``work``
+    holding a contact anchor (:data:`ANCHOR`, left by the last observation), the bound is the
+    anchor's surfaces grown at their largest rates since then (:func:`_anchored_gap_bound`),
+    which keeps the sea unevaluated until the gear is near it.
     """
     bound = x[Z] - world[W_GEAR_HEIGHT] - world[W_SURFACE_TOP]
     if bound > 0.05:
         return bound, CONTACT_NONE
+    if work is not None and work[ANCHOR] == work[ANCHOR]:
+        bound = _anchored_gap_bound(x, t, world, work)
+        if bound > 0.05:
+            return bound, CONTACT_NONE
     return exact_contact_gap(x, t, world)
 
 
 @numba.njit(**_JIT)
-def exact_contact_gap(x, t, world):
-    """Height of the landing-gear point above the deck or the water under it."""
+def _anchored_gap_bound(x, t, world, work):
+    """A lower bound on the gear's gap at (x, t) from the anchors (:data:`ANCHOR`), valid for any state and time
+    of this world.
+
+    The deck's highest point on its disc is ``z_pad + R tan(tilt)``; since the deck anchor at ``t_d``, ``z_pad``
+    rose at most ``Lz |t - t_d|`` and the tilt grew at most ``Ltilt |t - t_d|``. The water under the gear rose at
+    most ``Lx |g - g_w| + Lt |t - t_w|`` since the water anchor, where the gear moved
+    ``|g - g_w| <= |p - p_w| + |offset_w| + gear`` (its offset from the centroid is at most ``gear`` long), and
+    it never passes the crest ``sum_j a_j``. When only the water's bound fails, the water is evaluated under
+    the gear once and becomes the water anchor.
+    """
+    rates = ANCHOR + 8
+    if work[rates] != work[rates]:
+        work[rates], work[rates + 1], work[rates + 2], work[rates + 3] = surface_rate_bounds(world)
     gear = world[W_GEAR_HEIGHT]
+    tilt = work[ANCHOR + 2] + work[rates + 3] * abs(t - work[ANCHOR])
+    if tilt >= 1.4:
+        return -math.inf
+    deck_gap = (x[Z] - gear - work[ANCHOR + 1] - work[rates + 2] * abs(t - work[ANCHOR])
+                - world[W_DECK_RADIUS] * math.tan(tilt))
+    if deck_gap <= 0.05:
+        return deck_gap
+    water = world[W_CREST]
+    if work[ANCHOR + 3] == work[ANCHOR + 3]:
+        moved = math.hypot(x[X] - work[ANCHOR + 4], x[Y] - work[ANCHOR + 5]) + work[ANCHOR + 6] + gear
+        water = min(water, work[ANCHOR + 7] + work[rates] * moved + work[rates + 1] * abs(t - work[ANCHOR + 3]))
+    if x[Z] - gear - water > 0.05:
+        return min(deck_gap, x[Z] - gear - water)
+    gx, gy, gz = _gear_point(x, gear)
+    _anchor_water(x, t, gx, gy, sea_elevation(world, gx, gy, t), work)
+    return min(deck_gap, x[Z] - gear - work[ANCHOR + 7])
+
+
+@numba.njit(**_JIT)
+def _anchor_water(x, t, gx, gy, water, work):
+    """Make the water's height ``water`` under the gear at (gx, gy), with the quadrotor at x at time t, the water
+    anchor."""
+    work[ANCHOR + 3], work[ANCHOR + 4], work[ANCHOR + 5] = t, x[X], x[Y]
+    work[ANCHOR + 6], work[ANCHOR + 7] = math.hypot(gx - x[X], gy - x[Y]), water
+
+
+@numba.njit(**_JIT)
+def _gear_point(x, gear):
+    """World position of the landing-gear point, ``gear`` below the centroid along body z."""
     s_phi, c_phi = math.sin(x[ROLL]), math.cos(x[ROLL])
     s_the, c_the = math.sin(x[PITCH]), math.cos(x[PITCH])
     s_psi, c_psi = math.sin(x[YAW]), math.cos(x[YAW])
     gx = x[X] - gear * (c_psi * s_the * c_phi + s_psi * s_phi)
     gy = x[Y] - gear * (s_psi * s_the * c_phi - c_psi * s_phi)
     gz = x[Z] - gear * c_the * c_phi
+    return gx, gy, gz
+
+
+@numba.njit(**_JIT)
+def exact_contact_gap(x, t, world):
+    """Height of the landing-gear point above the deck or the water under it."""
+    gx, gy, gz = _gear_point(x, world[W_GEAR_HEIGHT])
     if int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE:  # a tilting deck: its plane, computed once
         pad_x, pad_y, pad_z, nx, ny, nz = deck_plane(world, t)
         dx, dy = gx - pad_x, gy - pad_y
@@ -239,6 +305,43 @@ def exact_contact_gap(x, t, world):
     if math.hypot(dx, dy) <= world[W_DECK_RADIUS]:
         return gz - deck_surface(world, t, dx, dy), CONTACT_DECK
     return gz - sea_elevation(world, gx, gy, t), CONTACT_WATER
+
+
+@numba.njit(**_JIT)
+def _deck_motion_and_plane(world, t, motion, work):
+    """``deck_motion(world, t, motion)``, and the deck plane into ``work[_PLANE:_PLANE + 6]``, from one evaluation
+    of the linear-response deck (the same numbers as the two calls)."""
+    if int(world[W_DECK_KIND]) != DECK_LINEAR_RESPONSE:
+        deck_motion(world, t, motion)
+        work[_PLANE], work[_PLANE + 1], work[_PLANE + 2], work[_PLANE + 3], work[_PLANE + 4], work[_PLANE + 5] = (
+            deck_plane(world, t))
+        return
+    x, y, z, vx, vy, vz, az, nx, ny, nz, r, p, rr, pr = _pad(world, t)
+    motion[0], motion[1], motion[2] = z - world[W_DECK_OFFSET], vz, az
+    motion[3], motion[4], motion[5], motion[6] = r, p, rr, pr
+    motion[7], motion[8], motion[9], motion[10] = x, y, vx, vy
+    work[_PLANE], work[_PLANE + 1], work[_PLANE + 2], work[_PLANE + 3], work[_PLANE + 4], work[_PLANE + 5] = (
+        x, y, z, nx, ny, nz)
+
+
+@numba.njit(**_JIT)
+def _observed_clearance(x, t, world, work):
+    """``exact_contact_gap(x, t, world)[0]`` with the deck plane :func:`_deck_motion_and_plane` left in ``work``
+    (the same number), and the contact anchor (:data:`ANCHOR`) at this state and time."""
+    gear = world[W_GEAR_HEIGHT]
+    gx, gy, gz = _gear_point(x, gear)
+    pad_x, pad_y, pad_z = work[_PLANE], work[_PLANE + 1], work[_PLANE + 2]
+    nx, ny, nz = work[_PLANE + 3], work[_PLANE + 4], work[_PLANE + 5]
+    dx, dy = gx - pad_x, gy - pad_y
+    radius = world[W_DECK_RADIUS]
+    work[ANCHOR], work[ANCHOR + 1], work[ANCHOR + 2] = t, pad_z, math.atan2(math.hypot(nx, ny), nz)
+    if math.hypot(dx, dy) <= radius:
+        if int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE:
+            return gz - (pad_z - (nx * dx + ny * dy) / nz)
+        return gz - deck_surface(world, t, dx, dy)
+    water = sea_elevation(world, gx, gy, t)
+    _anchor_water(x, t, gx, gy, water, work)
+    return gz - water
 
 
 @numba.njit(**_JIT)
@@ -346,7 +449,7 @@ def advance(x, t, action, wrench, applied, c, model, world, work):
         for i in range(4):
             mean[i] += u[i]
         _rk4(x, u, airframe, w, h, x_next, tmp)
-        gap, surface = contact_gap(x_next, t0 + h, world)
+        gap, surface = contact_gap(x_next, t0 + h, world, work)
         if gap <= 0.0:
             tau = _locate_contact(x, t0, u, airframe, w, h, world, gap, x_try, tmp)
             _rk4(x, u, airframe, w, tau, x_next, tmp)
@@ -394,11 +497,13 @@ def _locate_contact(x, t0, u, c, w, h, world, gap_end, x_try, tmp):
 @numba.njit(**_JIT)
 def start_episode(work):
     """Clear what carries over from step to step (a new episode): the cached next deck maximum, the
-    noise counter and the rotors' state."""
+    noise counter, the rotors' state and the contact anchor."""
     work[PEAK_CACHE] = math.nan
     work[NOISE_COUNT] = 0.0
     for i in range(4):
         work[ROTORS + i] = math.nan
+    for i in range(ANCHOR, ANCHOR + 12):
+        work[i] = math.nan
 
 
 @numba.njit(**_JIT)
@@ -457,11 +562,11 @@ def _observe_deck(x, t, world, model, low, high, obs, work):
     the true deck motion and next heave maximum, Hs and Tp. Shaping as ShipLanding-v0's, with the
     episode's deck crest (``W_EPISODE_CREST``) for the sum of the amplitudes."""
     motion = work[_MOTION:_MOTION + DECK_MOTION_SIZE]
-    deck_motion(world, t, motion)
+    _deck_motion_and_plane(world, t, motion, work)
     deck_z = world[W_DECK_OFFSET] + motion[0]
     two_pi = 2.0 * math.pi
     yaw = (x[YAW] + math.pi) % two_pi - math.pi
-    clearance, _ = exact_contact_gap(x, t, world)
+    clearance = _observed_clearance(x, t, world, work)
     to_peak, peak_heave = _next_peak(world, t, work)
     values = (
         x[X] - motion[7], x[Y] - motion[8], x[Z] - deck_z,
@@ -514,9 +619,9 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
     motion = work[_MOTION:_MOTION + DECK_MOTION_SIZE]
     deck_motion(world, t - model[M_DECK_LATENCY], motion)
     late_heave, late_rate, late_roll, late_pitch = motion[0], motion[1], motion[3], motion[4]
-    deck_motion(world, t, motion)
+    _deck_motion_and_plane(world, t, motion, work)
     deck_z = world[W_DECK_OFFSET] + motion[0]
-    clearance, _ = exact_contact_gap(x, t, world)
+    clearance = _observed_clearance(x, t, world, work)
     values = (
         x[X] - motion[7], x[Y] - motion[8], x[Z] - deck_z,
         x[VX] - motion[9], x[VY] - motion[10], x[VZ] - motion[1],

@@ -398,10 +398,20 @@ class SeaSpectrum:
             raise ValueError(expected) from None
         if not (math.isfinite(hi) and 0.0 < lo < hi):
             raise ValueError(expected)
-        d_omega = (hi - lo) * self.peak_frequency / m
-        omega = lo * self.peak_frequency + (np.arange(m) + rng.random(m)) * d_omega
+        u_frequency = rng.random(m)
         u_direction = rng.random(m)
         phase = rng.uniform(0.0, TWO_PI, m)
+        return SpectralComponents(*self.components_from_uniforms(u_frequency, u_direction, phase, (lo, hi), rescale))
+
+    def components_from_uniforms(self, u_frequency: np.ndarray, u_direction: np.ndarray, phase: np.ndarray,
+                                 band: tuple[float, float] = DEFAULT_BAND, rescale: bool = True):
+        """``(kx, ky, amplitude, phase)`` arrays of the components :meth:`draw_components` makes from its draws
+        (``m`` U(0, 1) frequency and direction variates and ``m`` phases): the method's arithmetic, without the
+        validation of its arguments (the native vector env's sea-state resets call it directly)."""
+        lo, hi = band
+        m = u_frequency.shape[0]
+        d_omega = (hi - lo) * self.peak_frequency / m
+        omega = lo * self.peak_frequency + (np.arange(m) + u_frequency) * d_omega
         if self.spreading is None:
             direction = np.full(m, self.mean_direction)
         else:
@@ -413,15 +423,15 @@ class SeaSpectrum:
         if rescale:
             amplitude *= math.sqrt(self.m0 / (0.5 * np.sum(amplitude**2)))
         k = omega**2 / GRAVITY
-        drawn = SpectralComponents(k * np.cos(direction), k * np.sin(direction), amplitude, phase)
-        steep = drawn.steepness
+        kx, ky = k * np.cos(direction), k * np.sin(direction)
+        steep = amplitude * np.hypot(kx, ky) / math.pi  # SpectralComponents.steepness
         j = int(np.argmax(steep))
         if steep[j] > BREAKING_STEEPNESS:
             raise ValueError(
                 f"drawn component {j} is steeper than breaking: H/lambda = {steep[j]:.3g} > 1/7 "
                 f"(a={amplitude[j]:.3g} m, |k|={k[j]:.3g} rad/m) for hs={self.hs!r} m, tp={self.tp!r} s "
                 f"with m={m} components; use more components or a less steep sea")
-        return drawn
+        return kx, ky, amplitude, phase
 
 
 @dataclass(frozen=True, repr=False)

@@ -10,8 +10,10 @@ Any scenario sampler works (``scenario_sampler=``, as for the single env): each 
 next scenario is prepared ahead from its own generator, in the order the single env would
 draw it, and the compiled step swaps it in when the episode restarts. A
 :class:`~shiplanding_env.samplers.UniformScenarioSampler` is prepared from blocks of
-uniforms (the paper sampler in compiled code); any other sampler in Python, one call per
-episode. Disturbances are called per env (Python), with the same per-env generators.
+uniforms (the paper sampler in compiled code); a sampler with a ``prepare`` method
+(:meth:`~shiplanding_env.samplers.SeaStateSampler.prepare`) writes the world itself and its
+Scenario is built only when asked for (``env.scenario(i)``, a touchdown's landing report, a
+disturbance's reset); any other sampler in Python, one ``sample`` call per episode. Disturbances are called per env (Python), with the same per-env generators.
 
 Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
 (``termination_reason`` and ``landing``, with Gymnasium's ``_key`` masks; under
@@ -121,6 +123,9 @@ class ShipLandingVectorEnv(VectorEnv):
         tags = self.sampler.draws if self._uniform else 0
         self._queue = (np.zeros((n, k, size)), np.zeros((n, k, STATE_SIZE)), np.zeros((n, k, tags)),
                        np.full(n, k, dtype=np.int64), np.zeros((n, tags)))
+        # A sampler with prepare() (SeaStateSampler) writes each next world and state itself and returns what
+        # builds the Scenario on demand (scenario()), so a reset builds no Python objects.
+        self._prepared = not self._uniform and callable(getattr(self.sampler, "prepare", None))
         self._scenarios: list = [None] * n  # running episodes' scenarios (samplers that are not uniform)
         self._next_scenarios: list = [None] * n
         parallel = n >= PARALLEL_THRESHOLD
@@ -135,6 +140,8 @@ class ShipLandingVectorEnv(VectorEnv):
         """The Scenario sub-env ``index`` is running (built on demand for a uniform sampler)."""
         if self._uniform:
             return self.sampler.from_uniforms(self._queue[4][index].tolist())
+        if self._prepared:
+            return self._scenarios[index].scenario()
         return self._scenarios[index]
 
     def _refill(self, indices: np.ndarray) -> None:
@@ -146,6 +153,9 @@ class ShipLandingVectorEnv(VectorEnv):
             if self._uniform:  # rng.random(out=(K, draws)) is the stream of K calls of rng.random(draws)
                 self._rngs[i].random(out=queue_tags[i])
                 self.sampler.fill(queue_tags[i], queue_worlds[i], queue_states[i], gear, rows)
+            elif self._prepared:  # the sampler writes the world itself; the Scenario comes when asked
+                self._next_scenarios[i] = self.sampler.prepare(self._rngs[i], gear, queue_worlds[i, 0],
+                                                               queue_states[i, 0])
             else:
                 scenario = self.sampler.sample(self._rngs[i])
                 if len(scenario.sea.components()) > self.sampler.max_components:

@@ -48,6 +48,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from shiplanding_env.params import GRAVITY
 
 (W_SEA_KIND, W_COMPONENTS, W_DECK_KIND, W_VESSEL_X0, W_VESSEL_Y0, W_VESSEL_VX, W_VESSEL_VY, W_DECK_OFFSET,
@@ -283,9 +285,29 @@ def deck_motion(world, t, out):
     out[7], out[8], out[9], out[10] = vx, vy, world[W_VESSEL_VX], world[W_VESSEL_VY]
 
 
+def _pad_heave_rate(world, t):
+    """The pad centre's vertical speed on the linear-response deck: ``_pad(world, t)[5]``, from only the sums it
+    needs (the same operations in the same order, so the same number)."""
+    vx, vy = vessel_position(world, t)
+    hr = r = rr = p = pr = 0.0
+    for j in range(int(world[W_COMPONENTS])):
+        base = HEADER_SIZE + COMPONENT_SIZE * j
+        a, rate = world[base + C_AMPLITUDE], world[base + C_RATE]
+        theta = component_phase(world, j, vx, vy, t)
+        ac, as_ = a * math.cos(theta), a * math.sin(theta)
+        g_re, g_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
+        hr = hr - rate * (g_re * as_ + g_im * ac)
+        g_re, g_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
+        r, rr = r + (g_re * ac - g_im * as_), rr - rate * (g_re * as_ + g_im * ac)
+        g_re, g_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
+        p, pr = p + (g_re * ac - g_im * as_), pr - rate * (g_re * as_ + g_im * ac)
+    c_r, s_r, c_p, s_p = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
+    return hr + world[W_DECK_OFFSET] * (-s_p * c_r * pr - c_p * s_r * rr)
+
+
 def _heave_rate(world, t):
     if int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE:
-        return _pad(world, t)[5]
+        return _pad_heave_rate(world, t)
     vx, vy = vessel_position(world, t)
     rate_sum = 0.0
     for j in range(int(world[W_COMPONENTS])):
@@ -294,12 +316,37 @@ def _heave_rate(world, t):
     return rate_sum
 
 
+def _rotated_heave_rate(world, phasors):
+    """The heave rate from each component's unit phasor ``(cos theta_j, sin theta_j)`` (``phasors[2j:2j+2]``):
+    the same sums as :func:`_heave_rate`, without trigonometry per component."""
+    linear = int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE
+    hr = r = rr = p = pr = 0.0
+    for j in range(int(world[W_COMPONENTS])):
+        base = HEADER_SIZE + COMPONENT_SIZE * j
+        a, rate = world[base + C_AMPLITUDE], world[base + C_RATE]
+        ac, as_ = a * phasors[2 * j], a * phasors[2 * j + 1]
+        if not linear:
+            hr -= rate * as_
+            continue
+        g_re, g_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
+        hr = hr - rate * (g_re * as_ + g_im * ac)
+        g_re, g_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
+        r, rr = r + (g_re * ac - g_im * as_), rr - rate * (g_re * as_ + g_im * ac)
+        g_re, g_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
+        p, pr = p + (g_re * ac - g_im * as_), pr - rate * (g_re * as_ + g_im * ac)
+    if not linear:
+        return hr
+    return hr + world[W_DECK_OFFSET] * (-math.sin(p) * math.cos(r) * pr - math.cos(p) * math.sin(r) * rr)
+
+
 def time_to_next_peak(world, t):
     """Time from t to the next deck maximum, >= 0 (inf when none comes within PEAK_SEARCH_HORIZON).
 
     One component on the point float: exact, ``((-sgn(rate) theta) mod 2 pi) / |rate|``, in
     [0, T_max). Otherwise: the first down-crossing of the heave rate, bracketed on a grid of 1/16
-    of the shortest encounter period and refined by bisection to 1e-9 s.
+    of the shortest encounter period and refined by bisection to 1e-9 s. On the grid each
+    component's phasor is turned by its step (``theta_j`` grows by ``rate_j`` per second), which
+    costs no trigonometry; the bisection evaluates the heave rate directly.
     """
     m = int(world[W_COMPONENTS])
     two_pi = 2.0 * math.pi
@@ -315,11 +362,27 @@ def time_to_next_peak(world, t):
     if fastest == 0.0:
         return math.inf
     step = two_pi / fastest / 16.0
+    # phasors[2j:2j+2]: (cos, sin) of component j's phase at the vessel at the grid time; turns[2j:2j+2]: its turn.
+    phasors, turns = np.empty(2 * m), np.empty(2 * m)
+    vx, vy = vessel_position(world, t)
+    for j in range(m):
+        theta = component_phase(world, j, vx, vy, t)
+        turn = world[HEADER_SIZE + COMPONENT_SIZE * j + C_RATE] * step
+        phasors[2 * j], phasors[2 * j + 1] = math.cos(theta), math.sin(theta)
+        turns[2 * j], turns[2 * j + 1] = math.cos(turn), math.sin(turn)
     a, ra = 0.0, _heave_rate(world, t)
     while a < PEAK_SEARCH_HORIZON:
         b = a + step
-        rb = _heave_rate(world, t + b)
+        for j in range(m):
+            c, s = phasors[2 * j], phasors[2 * j + 1]
+            phasors[2 * j] = c * turns[2 * j] - s * turns[2 * j + 1]
+            phasors[2 * j + 1] = s * turns[2 * j] + c * turns[2 * j + 1]
+        rb = _rotated_heave_rate(world, phasors)
         if ra > 0.0 >= rb:
+            rb = _heave_rate(world, t + b)  # the bracket from the direct evaluation, as the bisection's
+            if not ra > 0.0 >= rb:  # round-off moved the crossing past b: go on from the direct value
+                a, ra = b, rb
+                continue
             for _ in range(200):
                 mid = 0.5 * (a + b)
                 if _heave_rate(world, t + mid) > 0.0:
@@ -331,3 +394,69 @@ def time_to_next_peak(world, t):
             return b
         a, ra = b, rb
     return math.inf
+
+
+def pad_heights_on_grid(world, start, step, count, out):
+    """Pad-centre heights at the times ``start + k step``, ``k < count``, into ``out``: as :func:`deck_height`,
+    each component's phasor at the vessel turned by its step from one to the next (no trigonometry per
+    component and time)."""
+    m = int(world[W_COMPONENTS])
+    linear = int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE
+    offset = world[W_DECK_OFFSET]
+    phasors, turns = np.empty(2 * m), np.empty(2 * m)
+    vx, vy = vessel_position(world, start)
+    for j in range(m):
+        theta = component_phase(world, j, vx, vy, start)
+        turn = world[HEADER_SIZE + COMPONENT_SIZE * j + C_RATE] * step
+        phasors[2 * j], phasors[2 * j + 1] = math.cos(theta), math.sin(theta)
+        turns[2 * j], turns[2 * j + 1] = math.cos(turn), math.sin(turn)
+    for k in range(count):
+        h = r = p = 0.0
+        for j in range(m):
+            base = HEADER_SIZE + COMPONENT_SIZE * j
+            a = world[base + C_AMPLITUDE]
+            c, s = phasors[2 * j], phasors[2 * j + 1]
+            ac, as_ = a * c, a * s
+            if linear:
+                h += world[base + C_HEAVE_RE] * ac - world[base + C_HEAVE_IM] * as_
+                r += world[base + C_ROLL_RE] * ac - world[base + C_ROLL_IM] * as_
+                p += world[base + C_PITCH_RE] * ac - world[base + C_PITCH_IM] * as_
+            else:
+                h += ac
+            phasors[2 * j] = c * turns[2 * j] - s * turns[2 * j + 1]
+            phasors[2 * j + 1] = s * turns[2 * j] + c * turns[2 * j + 1]
+        out[k] = h + offset * math.cos(r) * math.cos(p) if linear else offset + h
+
+
+def highest_pad(world, duration, step):
+    """Highest pad-centre height over [0, duration]: the largest of the heights every ``step`` s, refined on a
+    50 times finer grid around it (:func:`pad_heights_on_grid`)."""
+    count = int(math.ceil((duration + step) / step))
+    heights = np.empty(count)
+    pad_heights_on_grid(world, 0.0, step, count, heights)
+    best = int(np.argmax(heights))
+    low, high = step * max(best - 1, 0), step * min(best + 1, count - 1)
+    fine = np.empty(101)
+    pad_heights_on_grid(world, low, (high - low) / 100.0, 101, fine)
+    return max(heights[best], fine.max())
+
+
+def surface_rate_bounds(world):
+    """Bounds on how fast the surfaces can move: ``(Lx, Lt, Lz, Ltilt)``.
+
+    The water: ``|eta(p, t) - eta(p', t')| <= Lx |p - p'| + Lt |t - t'|`` with ``Lx = sum_j a_j |k_j|`` and
+    ``Lt = sum_j a_j omega_j``. The deck: the pad centre's height moves at most ``Lz`` m/s
+    (:func:`peak_heave_rate`) and its tilt angle at most ``Ltilt`` rad/s (the unit normal turns at most at
+    the roll rate plus the pitch rate; 0 for the point float). The simulator's contact test grows the
+    surfaces it last evaluated at these rates to skip the exact gap far from contact.
+    """
+    lx = lt = 0.0
+    for j in range(int(world[W_COMPONENTS])):
+        base = HEADER_SIZE + COMPONENT_SIZE * j
+        a = world[base + C_AMPLITUDE]
+        lx += a * math.hypot(world[base + C_KX], world[base + C_KY])
+        lt += a * world[base + C_OMEGA]
+    tilt_rate = 0.0
+    if int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE:
+        _, _, _, tilt_rate = _response_bounds(world)
+    return lx, lt, peak_heave_rate(world), tilt_rate

@@ -422,6 +422,55 @@ def test_surface_top_bounds_the_deck_and_the_water(code3_sea, deck, sea_name):
     assert np.abs(rates).max() <= W.peak_heave_rate(world)
 
 
+@pytest.mark.parametrize("deck", [pytest.param(PointFloatDeck(), id="point_float"), *LINEAR_DECKS])
+def test_the_episode_crest_is_the_highest_pad_height(code3_sea, deck):
+    """``DeckMotion.highest`` (compiled phasor sums on a 0.05 s grid, refined 50x around the largest) is the
+    highest pad-centre height over the 30 s: no direct evaluation every 1 ms is higher (to 1 mm: the grid's
+    resolution near a crest), and the grid's heights are the direct ones to 1e-12."""
+    motion = DeckMotion(code3_sea, MOVING, deck)
+    crest = motion.highest(30.0)
+    dense = np.array([simulator.deck_height(motion.world, t) for t in np.arange(0.0, 30.0, 0.001)])
+    assert dense.max() <= crest + 1e-3 and crest <= dense.max() + 1e-9
+    grid = np.empty(601)
+    simulator.WORLD["pad_heights_on_grid"](motion.world, 0.0, 0.05, 601, grid)
+    direct = [simulator.deck_height(motion.world, 0.05 * k) for k in range(601)]
+    np.testing.assert_allclose(grid, direct, rtol=0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("deck", [pytest.param(PointFloatDeck(), id="point_float"), *LINEAR_DECKS])
+def test_the_anchored_contact_bound_never_exceeds_the_exact_gap(code3_sea, deck):
+    """The contact test skips the sea while the last observation's anchor proves the gear is clear: the anchor's
+    deck top and water height grown at ``world.surface_rate_bounds`` since then. Over 4,000 random anchors and
+    later states (up to 1 s later, 1.5 m away, any attitude within 0.6 rad, the gear from 1 m below to 3 m above the
+    pad), the bound is never above the exact gap; and it does its job: 1 m above the deck and 0.1 s after the
+    anchor it proves the gear clear (> 0.05 m) in most cases. The observation's clearance is the exact gap."""
+    world = pack_world(code3_sea, MOVING, deck, GEAR)
+    rng = np.random.default_rng(3)
+    motion, work = np.zeros(W.DECK_MOTION_SIZE), np.full(simulator.WORK_SIZE, np.nan)
+    worst, skipped = -np.inf, []
+    for _ in range(4000):
+        t_a = rng.uniform(0.0, 600.0)
+        simulator._deck_motion_and_plane(world, t_a, motion, work)
+        pad = np.array(W.deck_plane(world, t_a)[:3])
+        x_a = np.zeros(STATE_SIZE)
+        x_a[:3] = pad + np.append(rng.uniform(-2.5, 2.5, 2), rng.uniform(-1.0, 3.0))
+        x_a[6:9] = rng.uniform(-0.6, 0.6, 3)
+        assert simulator._observed_clearance(x_a, t_a, world, work) == simulator.exact_contact_gap(x_a, t_a, world)[0]
+        x = x_a.copy()
+        elapsed = rng.uniform(-1.0, 1.0)
+        x[:2] += rng.uniform(-1.5, 1.5, 2) * rng.random()
+        x[2] += rng.uniform(-0.5, 0.5)
+        x[6:9] = rng.uniform(-0.6, 0.6, 3)
+        exact = simulator.exact_contact_gap(x, t_a + elapsed, world)[0]
+        bound = simulator._anchored_gap_bound(x, t_a + elapsed, world, work)
+        worst = max(worst, bound - exact)
+        x_a[:2], x_a[2] = pad[:2], pad[2] + 1.0
+        simulator._observed_clearance(x_a, t_a, world, work)
+        skipped.append(simulator._anchored_gap_bound(x_a, t_a + 0.1, world, work) > 0.05)
+    assert worst <= 1e-12
+    assert np.mean(skipped) > 0.5
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Compiled = Python.
 # ---------------------------------------------------------------------------------------------------------

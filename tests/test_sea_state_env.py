@@ -162,3 +162,50 @@ def test_the_evaluator_refuses_a_controller_that_cannot_run_the_suite(tmp_path, 
                   str(tmp_path / "run")])
     assert "controller 'ppo' cannot run on suite 'sea-state-3'" in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("deck", ["rao", "wave_slope"])
+def test_prepare_writes_the_world_of_the_scenario_sample_draws(deck):
+    """The vector env's resets (``SeaStateSampler.prepare``) give, bit for bit, the world array and initial state
+    of the Scenario ``sample`` draws from the same generator state, and leave the generator where ``sample``
+    does; the token builds that very Scenario. The compiled packing equals the Python reference
+    (``pack_world`` of the Scenario's parts) to 1e-12, and the crest the numpy search over the same grid."""
+    from shiplanding_env.scenario import CREST_HORIZON
+    from shiplanding_env.sea import pack_world
+    from shiplanding_env.world import W_CREST, W_EPISODE_CREST, W_GEAR_HEIGHT, world_size
+
+    sampler = SeaStateSampler(codes=(2, 3, 4), deck=deck)
+    by_sample, by_prepare = np.random.default_rng(17), np.random.default_rng(17)
+    world, state = np.full(world_size(32), np.nan), np.full(12, np.nan)
+    for _ in range(60):
+        scenario = sampler.sample(by_sample)
+        token = sampler.prepare(by_prepare, 0.07, world, state)
+        np.testing.assert_array_equal(world, scenario.world_array(0.07))
+        np.testing.assert_array_equal(state, scenario.initial_state())
+        assert token.scenario() == scenario
+        assert by_sample.bit_generator.state == by_prepare.bit_generator.state
+        reference = pack_world(scenario.sea, scenario.vessel, scenario.deck_model, 0.07)
+        reference[W_EPISODE_CREST] = world[W_EPISODE_CREST]
+        np.testing.assert_allclose(world, reference, rtol=0.0, atol=1e-12)
+        times = np.arange(0.0, CREST_HORIZON + 0.05, 0.05)
+        assert scenario.crest >= scenario.deck.heights(times).max() - 1e-12
+        assert world[W_GEAR_HEIGHT] == 0.07 and world[W_CREST] > 0.0
+
+
+def test_the_vector_env_builds_a_prepared_scenario_when_asked():
+    """A sea-state vector env builds no Scenario at reset; ``scenario(i)`` is the one the single env with seed
+    ``seed + i`` draws, also after an autoreset."""
+    native = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point")
+    native.reset(seed=40)
+    assert all(s.__class__.__name__ == "PreparedScenario" and s._scenario is None for s in native._scenarios)
+    single = gym.make(ID)
+    single.reset(seed=41)
+    assert native.scenario(1) == single.unwrapped.scenario
+    drop = np.tile([0.0, 0.0, 0.0, 0.0], (2, 1))  # no thrust: both fall into the water or onto the deck
+    for _ in range(60):
+        _, _, terminated, truncated, _ = native.step(drop)
+        if terminated[1] or truncated[1]:
+            break
+    native.step(drop)  # the autoreset
+    single.reset()
+    assert native.scenario(1) == single.unwrapped.scenario
