@@ -344,7 +344,7 @@ def time_to_next_peak(world, t):
 
     One component on the point float: exact, ``((-sgn(rate) theta) mod 2 pi) / |rate|``, in
     [0, T_max). Otherwise: the first down-crossing of the heave rate, bracketed on a grid of 1/16
-    of the shortest encounter period and refined by bisection to 1e-9 s. On the grid each
+    of the shortest encounter period and refined to 1e-9 s (:func:`_refine_peak`). On the grid each
     component's phasor is turned by its step (``theta_j`` grows by ``rate_j`` per second), which
     costs no trigonometry; the bisection evaluates the heave rate directly.
     """
@@ -383,15 +383,7 @@ def time_to_next_peak(world, t):
             if not ra > 0.0 >= rb:  # round-off moved the crossing past b: go on from the direct value
                 a, ra = b, rb
                 continue
-            for _ in range(200):
-                mid = 0.5 * (a + b)
-                if _heave_rate(world, t + mid) > 0.0:
-                    a = mid
-                else:
-                    b = mid
-                if b - a < 1e-9:
-                    break
-            return b
+            return _refine_peak(world, t, a, b, ra, rb)
         a, ra = b, rb
     return math.inf
 
@@ -439,6 +431,32 @@ def highest_pad(world, duration, step):
     fine = np.empty(101)
     pad_heights_on_grid(world, low, (high - low) / 100.0, 101, fine)
     return max(heights[best], fine.max())
+
+
+def _refine_peak(world, t, a, b, ra, rb):
+    """The down-crossing of the heave rate in (a, b] after t (``ra > 0 >= rb``) to 1e-9 s: Illinois regula falsi
+    (a few evaluations where bisection takes 25), ending on the side where the rate is <= 0."""
+    side = 0
+    for _ in range(100):
+        if b - a < 1e-9:
+            break
+        tau = b - rb * (b - a) / (rb - ra)
+        if not a < tau < b:
+            tau = 0.5 * (a + b)
+        rate = _heave_rate(world, t + tau)
+        if rate > 0.0:
+            a, ra = tau, rate
+            if side == -1:
+                rb *= 0.5
+            side = -1
+        else:
+            b, rb = tau, rate
+            if side == 1:
+                ra *= 0.5
+            side = 1
+            if rate == 0.0:
+                break
+    return b
 
 
 def surface_rate_bounds(world):
