@@ -108,8 +108,10 @@ def _compile_all(functions: dict, extra: dict | None = None) -> dict:
 
 _WORLD_FUNCTIONS = ("world_size", "set_component", "set_response", "_response_bounds", "finish_header",
                     "vessel_position", "component_phase", "sea_elevation", "_linear_response", "_pad",
-                    "deck_height", "deck_attitude", "deck_plane", "deck_surface", "deck_motion", "_pad_heave_rate",
-                    "_heave_rate", "_rotated_heave_rate", "_refine_peak", "time_to_next_peak", "peak_heave_rate",
+                    "deck_height", "deck_attitude", "deck_plane", "deck_surface", "deck_motion", "_add_rate_terms",
+                    "_pad_vertical_speed", "_pad_heave_rate",
+                    "_heave_rate", "_rotated_heave_rate", "_refine_peak", "_start_phasors", "_turn_phasors",
+                    "time_to_next_peak", "peak_heave_rate",
                     "surface_rate_bounds", "pad_heights_on_grid", "highest_pad")
 WORLD = _compile_all({name: getattr(_world_module, name) for name in _WORLD_FUNCTIONS})
 """The compiled functions of :mod:`shiplanding_env.world`, by name."""

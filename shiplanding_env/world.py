@@ -291,16 +291,28 @@ def _pad_heave_rate(world, t):
     vx, vy = vessel_position(world, t)
     hr = r = rr = p = pr = 0.0
     for j in range(int(world[W_COMPONENTS])):
-        base = HEADER_SIZE + COMPONENT_SIZE * j
-        a, rate = world[base + C_AMPLITUDE], world[base + C_RATE]
+        a = world[HEADER_SIZE + COMPONENT_SIZE * j + C_AMPLITUDE]
         theta = component_phase(world, j, vx, vy, t)
-        ac, as_ = a * math.cos(theta), a * math.sin(theta)
-        g_re, g_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
-        hr = hr - rate * (g_re * as_ + g_im * ac)
-        g_re, g_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
-        r, rr = r + (g_re * ac - g_im * as_), rr - rate * (g_re * as_ + g_im * ac)
-        g_re, g_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
-        p, pr = p + (g_re * ac - g_im * as_), pr - rate * (g_re * as_ + g_im * ac)
+        hr, r, rr, p, pr = _add_rate_terms(world, j, a * math.cos(theta), a * math.sin(theta), hr, r, rr, p, pr)
+    return _pad_vertical_speed(world, hr, r, rr, p, pr)
+
+
+def _add_rate_terms(world, j, ac, as_, hr, r, rr, p, pr):
+    """Component j's terms (``ac, as_ = a_j cos theta_j, a_j sin theta_j``) added to the sums of the heave rate,
+    roll and its rate, pitch and its rate, as :func:`_linear_response` adds them."""
+    base = HEADER_SIZE + COMPONENT_SIZE * j
+    rate = world[base + C_RATE]
+    g_re, g_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
+    hr = hr - rate * (g_re * as_ + g_im * ac)
+    g_re, g_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
+    r, rr = r + (g_re * ac - g_im * as_), rr - rate * (g_re * as_ + g_im * ac)
+    g_re, g_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
+    p, pr = p + (g_re * ac - g_im * as_), pr - rate * (g_re * as_ + g_im * ac)
+    return hr, r, rr, p, pr
+
+
+def _pad_vertical_speed(world, hr, r, rr, p, pr):
+    """The pad's vertical speed from the sums: the heave rate plus the lever arm's, as :func:`_pad` has it."""
     c_r, s_r, c_p, s_p = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
     return hr + world[W_DECK_OFFSET] * (-s_p * c_r * pr - c_p * s_r * rr)
 
@@ -323,20 +335,32 @@ def _rotated_heave_rate(world, phasors):
     hr = r = rr = p = pr = 0.0
     for j in range(int(world[W_COMPONENTS])):
         base = HEADER_SIZE + COMPONENT_SIZE * j
-        a, rate = world[base + C_AMPLITUDE], world[base + C_RATE]
+        a = world[base + C_AMPLITUDE]
         ac, as_ = a * phasors[2 * j], a * phasors[2 * j + 1]
-        if not linear:
-            hr -= rate * as_
-            continue
-        g_re, g_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
-        hr = hr - rate * (g_re * as_ + g_im * ac)
-        g_re, g_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
-        r, rr = r + (g_re * ac - g_im * as_), rr - rate * (g_re * as_ + g_im * ac)
-        g_re, g_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
-        p, pr = p + (g_re * ac - g_im * as_), pr - rate * (g_re * as_ + g_im * ac)
-    if not linear:
-        return hr
-    return hr + world[W_DECK_OFFSET] * (-math.sin(p) * math.cos(r) * pr - math.cos(p) * math.sin(r) * rr)
+        if linear:
+            hr, r, rr, p, pr = _add_rate_terms(world, j, ac, as_, hr, r, rr, p, pr)
+        else:
+            hr -= world[base + C_RATE] * as_
+    return _pad_vertical_speed(world, hr, r, rr, p, pr) if linear else hr
+
+
+def _start_phasors(world, t, step, phasors, turns):
+    """``phasors[2j:2j+2]``: (cos, sin) of component j's phase at the vessel at time t; ``turns[2j:2j+2]``: of the
+    angle it turns through in ``step`` s (``rate_j step``)."""
+    vx, vy = vessel_position(world, t)
+    for j in range(int(world[W_COMPONENTS])):
+        theta = component_phase(world, j, vx, vy, t)
+        turn = world[HEADER_SIZE + COMPONENT_SIZE * j + C_RATE] * step
+        phasors[2 * j], phasors[2 * j + 1] = math.cos(theta), math.sin(theta)
+        turns[2 * j], turns[2 * j + 1] = math.cos(turn), math.sin(turn)
+
+
+def _turn_phasors(phasors, turns):
+    """Turn every phasor by its turn (one step later): a complex product, no trigonometry."""
+    for j in range(phasors.shape[0] // 2):
+        c, s = phasors[2 * j], phasors[2 * j + 1]
+        phasors[2 * j] = c * turns[2 * j] - s * turns[2 * j + 1]
+        phasors[2 * j + 1] = s * turns[2 * j] + c * turns[2 * j + 1]
 
 
 def time_to_next_peak(world, t):
@@ -362,21 +386,12 @@ def time_to_next_peak(world, t):
     if fastest == 0.0:
         return math.inf
     step = two_pi / fastest / 16.0
-    # phasors[2j:2j+2]: (cos, sin) of component j's phase at the vessel at the grid time; turns[2j:2j+2]: its turn.
     phasors, turns = np.empty(2 * m), np.empty(2 * m)
-    vx, vy = vessel_position(world, t)
-    for j in range(m):
-        theta = component_phase(world, j, vx, vy, t)
-        turn = world[HEADER_SIZE + COMPONENT_SIZE * j + C_RATE] * step
-        phasors[2 * j], phasors[2 * j + 1] = math.cos(theta), math.sin(theta)
-        turns[2 * j], turns[2 * j + 1] = math.cos(turn), math.sin(turn)
+    _start_phasors(world, t, step, phasors, turns)
     a, ra = 0.0, _heave_rate(world, t)
     while a < PEAK_SEARCH_HORIZON:
         b = a + step
-        for j in range(m):
-            c, s = phasors[2 * j], phasors[2 * j + 1]
-            phasors[2 * j] = c * turns[2 * j] - s * turns[2 * j + 1]
-            phasors[2 * j + 1] = s * turns[2 * j] + c * turns[2 * j + 1]
+        _turn_phasors(phasors, turns)
         rb = _rotated_heave_rate(world, phasors)
         if ra > 0.0 >= rb:
             rb = _heave_rate(world, t + b)  # the bracket from the direct evaluation, as the bisection's
@@ -396,27 +411,20 @@ def pad_heights_on_grid(world, start, step, count, out):
     linear = int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE
     offset = world[W_DECK_OFFSET]
     phasors, turns = np.empty(2 * m), np.empty(2 * m)
-    vx, vy = vessel_position(world, start)
-    for j in range(m):
-        theta = component_phase(world, j, vx, vy, start)
-        turn = world[HEADER_SIZE + COMPONENT_SIZE * j + C_RATE] * step
-        phasors[2 * j], phasors[2 * j + 1] = math.cos(theta), math.sin(theta)
-        turns[2 * j], turns[2 * j + 1] = math.cos(turn), math.sin(turn)
+    _start_phasors(world, start, step, phasors, turns)
     for k in range(count):
         h = r = p = 0.0
         for j in range(m):
             base = HEADER_SIZE + COMPONENT_SIZE * j
             a = world[base + C_AMPLITUDE]
-            c, s = phasors[2 * j], phasors[2 * j + 1]
-            ac, as_ = a * c, a * s
+            ac, as_ = a * phasors[2 * j], a * phasors[2 * j + 1]
             if linear:
                 h += world[base + C_HEAVE_RE] * ac - world[base + C_HEAVE_IM] * as_
                 r += world[base + C_ROLL_RE] * ac - world[base + C_ROLL_IM] * as_
                 p += world[base + C_PITCH_RE] * ac - world[base + C_PITCH_IM] * as_
             else:
                 h += ac
-            phasors[2 * j] = c * turns[2 * j] - s * turns[2 * j + 1]
-            phasors[2 * j + 1] = s * turns[2 * j] + c * turns[2 * j + 1]
+        _turn_phasors(phasors, turns)
         out[k] = h + offset * math.cos(r) * math.cos(p) if linear else offset + h
 
 
