@@ -387,7 +387,8 @@ class DeckMotion:
             sea = WaveComponents((sea,))
         if not isinstance(sea, Sea):
             raise ValueError(f"DeckMotion needs a Sea or MonochromaticWave, got {type(sea).__name__}")
-        self._set(sea, vessel, deck or PointFloatDeck(), pack_world(sea, vessel, deck or PointFloatDeck(), 0.0))
+        deck = deck or PointFloatDeck()
+        self._set(sea, vessel, deck, pack_world(sea, vessel, deck, 0.0))
 
     @classmethod
     def from_world(cls, sea: Sea, vessel: Vessel, deck: DeckModel, world: np.ndarray) -> DeckMotion:

@@ -13,7 +13,8 @@ draw it, and the compiled step swaps it in when the episode restarts. A
 uniforms (the paper sampler in compiled code); a sampler with a ``prepare`` method
 (:meth:`~shiplanding_env.samplers.SeaStateSampler.prepare`) writes the world itself and its
 Scenario is built only when asked for (``env.scenario(i)``, a touchdown's landing report, a
-disturbance's reset); any other sampler in Python, one ``sample`` call per episode. Disturbances are called per env (Python), with the same per-env generators.
+disturbance's reset); any other sampler in Python, one ``sample`` call per episode.
+Disturbances are called per env (Python), with the same per-env generators.
 
 Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
 (``termination_reason`` and ``landing``, with Gymnasium's ``_key`` masks; under
@@ -137,7 +138,7 @@ class ShipLandingVectorEnv(VectorEnv):
 
     # --- episodes ------------------------------------------------------------------------------
     def scenario(self, index: int) -> Scenario:
-        """The Scenario sub-env ``index`` is running (built on demand for a uniform sampler)."""
+        """The Scenario sub-env ``index`` is running (built on demand for a uniform or a preparing sampler)."""
         if self._uniform:
             return self.sampler.from_uniforms(self._queue[4][index].tolist())
         if self._prepared:
