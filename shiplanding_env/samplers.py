@@ -250,17 +250,14 @@ class SeaStateSampler(ScenarioSampler):
         return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r})"
 
     def sample(self, rng: np.random.Generator) -> Scenario:
-        from shiplanding_env.spectra import SpectralSea, sea_state
+        from shiplanding_env.spectra import SpectralComponents, SpectralSea
 
-        code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
-        spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
-        sea = SpectralSea.draw(spectrum, self.components, rng)
-        vessel = self._vessel(rng)
-        start = _hover_start(rng)
+        spectrum, arrays, vessel, start = self._draw(rng)
+        sea = SpectralSea(SpectralComponents(*arrays), spectrum)  # SpectralSea.draw(spectrum, m, rng)
         # The world (gear height 0, as DeckMotion packs it) and crest by the compiled code prepare() runs, so
         # the single env, the vector env and the Scenario share one world, bit for bit.
         world, state = np.zeros(world_size(self.components)), np.zeros(12)
-        crest = self._fill(sea.arrays, vessel, spectrum, 0.0, start, world, state)
+        crest = self._fill(arrays, vessel, spectrum, 0.0, start, world, state)
         world[W_EPISODE_CREST] = 0.0
         remember_deck(sea, vessel, self._deck_model, DeckMotion.from_world(sea, vessel, self._deck_model, world),
                       crest)
@@ -269,20 +266,31 @@ class SeaStateSampler(ScenarioSampler):
         return Scenario(sea=sea, vessel=vessel, deck_model=self._deck_model, reference_altitude=reference,
                         start=StartState(position=(x, y, reference + 0.5 + lift), attitude=start["quad_attitude"]))
 
-    @staticmethod
-    def _vessel(rng: np.random.Generator) -> Vessel:
-        speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
-        return Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                      deck_offset=DECK_HEIGHT)
+    def _draw(self, rng: np.random.Generator):
+        """Everything a scenario draws from ``rng``, in order: ``(spectrum, (kx, ky, amplitude, phase), vessel,
+        start)``; the components as :meth:`SeaSpectrum.draw_components` makes them (its draws, then its
+        arithmetic)."""
+        from shiplanding_env.spectra import TWO_PI, sea_state
 
-    def _fill(self, components, vessel: Vessel, spectrum, gear_height: float, start: dict, world: np.ndarray,
+        code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
+        spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
+        m = self.components
+        u_frequency, u_direction, phase = rng.random(m), rng.random(m), rng.uniform(0.0, TWO_PI, m)
+        arrays = spectrum.components_from_uniforms(u_frequency, u_direction, phase)
+        speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
+        vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
+                        deck_offset=DECK_HEIGHT)
+        return spectrum, arrays, vessel, _hover_start(rng)
+
+    def _fill(self, arrays, vessel: Vessel, spectrum, gear_height: float, start: dict, world: np.ndarray,
               state: np.ndarray) -> float:
-        """Write the world array (with ``gear_height``) and the initial state of these parts in place, compiled
-        (:mod:`shiplanding_env.sea_state_reset`); return the episode's crest."""
+        """Write the world array (with ``gear_height``) and the initial state of these parts (``arrays`` =
+        ``(kx, ky, amplitude, phase)``) in place, compiled (:mod:`shiplanding_env.sea_state_reset`); return the
+        episode's crest."""
         from shiplanding_env import sea_state_reset as fast
 
         rao_response, fill_world, _ = fast.compiled()
-        kx, ky = components.kx, components.ky
+        kx, ky, amplitude, phase = arrays
         if self.deck == "rao":
             if self._rao_tables is None:
                 self._rao_tables = fast.response_tables(self._deck_model.rao_table())
@@ -291,7 +299,7 @@ class SeaStateSampler(ScenarioSampler):
         else:
             response = fast.wave_slope_response(kx, ky, vessel.heading)
         (x, y, altitude), attitude = start["quad_position"], start["quad_attitude"]
-        return fill_world(world, state, kx, ky, components.amplitude, components.phase,
+        return fill_world(world, state, kx, ky, amplitude, phase,
                           np.array([*vessel.position, *vessel.velocity, vessel.deck_offset, vessel.deck_radius,
                                     vessel.pad_radius, vessel.heading]),
                           response, spectrum.hs, spectrum.tp, float(gear_height), CREST_HORIZON, 0.05,
@@ -302,26 +310,15 @@ class SeaStateSampler(ScenarioSampler):
         drawing from ``rng`` exactly what :meth:`sample` draws; returns a :class:`PreparedScenario` that builds
         the :class:`Scenario` itself when asked (``scenario()``).
 
-        The native vector env's resets: the draws and the spectrum's arithmetic in Python, with no object
-        per component; the RAO lookup, the packing and the crest search by the same compiled code as
-        :meth:`sample`'s, so the world is the Scenario's bit for bit. A draw that :meth:`sample` would refuse
-        is refused the same way.
+        The native vector env's resets: the same draws as :meth:`sample` (:meth:`_draw`) with no object per
+        component; the RAO lookup, the packing and the crest search by the same compiled code, so the world is
+        the Scenario's bit for bit. A draw that :meth:`sample` would refuse is refused the same way.
         """
         from shiplanding_env import sea_state_reset as fast
-        from shiplanding_env.spectra import SpectralComponents, sea_state
 
         token = PreparedScenario(self, rng)
-        code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
-        spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
-        m = self.components
-        u_frequency, u_direction, phase = rng.random(m), rng.random(m), rng.uniform(0.0, 2 * math.pi, m)
-        kx, ky, amplitude, phase = spectrum.components_from_uniforms(u_frequency, u_direction, phase)
-        vessel = self._vessel(rng)
-        start = _hover_start(rng)
-        components = SpectralComponents.__new__(SpectralComponents)  # the arrays, unvalidated: sample() validates
-        for name, value in (("kx", kx), ("ky", ky), ("amplitude", amplitude), ("phase", phase)):
-            object.__setattr__(components, name, value)
-        crest = self._fill(components, vessel, spectrum, gear_height, start, world, state)
+        spectrum, arrays, vessel, start = self._draw(rng)
+        crest = self._fill(arrays, vessel, spectrum, gear_height, start, world, state)
         if not (np.isfinite(world[W_PERIOD]) and world[W_PERIOD] <= 60.0 and crest + 1.0 <= 15.0
                 and fast.compiled()[2](world) <= 20.0):
             token.scenario()  # sample()'s refusal, with its message
