@@ -19,9 +19,16 @@ and adds what the paper's model-exact setting did not need:
   and of the episode so far.
   In a privileged mode it reads the true deck motion, as the paper NMPC does.
 * **Landing.** The target is the first heave maximum at least ``min_descent_time`` ahead (of the
-  forecast in sensor mode), refined each sample; the landing reference is a glide path that crosses
-  the predicted crest at the peak time descending at ``landing_speed``, so contact is certain despite
-  forecast error and the impact speed is set by design.
+  forecast in sensor mode), refined each sample. The landing reference is set *relative to the deck*:
+  its height above the deck (the forecast's in sensor mode) closes at ``landing_speed`` over the last
+  ``final_time`` before the peak, and before that falls on a parabola planned from where the quadrotor
+  is, decelerating the closing speed at most ``closing_deceleration``. The quadrotor thus follows the
+  deck's heave in the last second, and the impact speed is the closing speed whatever the height
+  error: an error of a centimetre moves the touchdown by a few hundredths of a second. (A glide path
+  fixed in space, which we used before, meets a crest whose deck accelerates at ``A omega^2`` at
+  ``s + A omega^2 |dt|``: on the paper's sea 50 ms early is 0.41 m/s.) Following the deck needs the
+  thrust to change by about 1 N per sample near a crest, so the OCP weighs thrust changes by
+  ``thrust_rate_weight`` (the paper's unit weight made the plan lag the deck).
   Until the target is inside the horizon it is searched again each sample (a forecast's far maxima
   come and go). A peak passed without touchdown is replaced by the next one at once, from where the
   quadrotor is; while that one is beyond the horizon the quadrotor waits ``wait_clearance`` above the
@@ -105,14 +112,21 @@ class RobustNMPC(SwitchedNMPC):
     wait_clearance : after a crest passed without touchdown, the landing gear waits this far above the highest
         the deck will be in the next 3 s (the forecast's in sensor mode), m, instead of climbing back to the
         hover altitude: the next crest is then a short descent away.
-    landing_speed : descent rate of the landing reference through the crest, m/s: the reference height
-        crosses the predicted crest (less ``touchdown_margin``) at the peak time, so a forecast off by a
-        few centimetres moves the touchdown by a fraction of a second, not into a hover above the deck.
+    landing_speed : closing speed of the landing reference on the deck over its last ``final_time``, m/s: the
+        reference's height above the deck (less ``touchdown_margin``) reaches 0 at the peak time, so a
+        height off by a few centimetres moves the touchdown by a fraction of a second, not its speed.
+    final_time : s before the peak over which the reference closes on the deck at ``landing_speed``.
+    closing_deceleration : largest rate (m/s^2) at which the reference's closing speed falls to
+        ``landing_speed`` before the final segment; the parabola is planned again each sample from the
+        quadrotor's height until 0.2 s before the final segment, then kept.
+    thrust_rate_weight : weight of the collective thrust's change per sample in the OCP, 1/N^2 (the torques'
+        stay at the paper's 1).
     """
 
     def __init__(self, *args, tilt_limit: float = math.radians(35.0), carrot: float = 1.5,
                  hover_clearance: float = 1.0, force_walk: float = 0.5, estimate_disturbance: bool = True,
                  landing_speed: float = 0.15, model_error: float = 0.5, wait_clearance: float = 0.3,
+                 final_time: float = 0.4, closing_deceleration: float = 2.0, thrust_rate_weight: float = 0.01,
                  **kwargs) -> None:
         if not 0.05 <= tilt_limit <= 1.2:
             raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
@@ -122,6 +136,14 @@ class RobustNMPC(SwitchedNMPC):
         if not 0.0 <= landing_speed <= 1.0:
             raise ValueError(f"landing_speed must be in [0, 1] m/s, got {landing_speed!r}")
         self.landing_speed = landing_speed
+        if not 0.0 <= final_time <= 2.0:
+            raise ValueError(f"final_time must be in [0, 2] s, got {final_time!r}")
+        if not closing_deceleration > 0:
+            raise ValueError(f"closing_deceleration must be > 0 m/s^2, got {closing_deceleration!r}")
+        if not thrust_rate_weight > 0:
+            raise ValueError(f"thrust_rate_weight must be > 0, got {thrust_rate_weight!r}")
+        self.final_time, self.closing_deceleration = final_time, closing_deceleration
+        self.thrust_rate_weight = thrust_rate_weight
         super().__init__(*args, **kwargs)
         if not carrot > 0:
             raise ValueError(f"carrot must be > 0 m, got {carrot!r}")
@@ -143,10 +165,12 @@ class RobustNMPC(SwitchedNMPC):
     """Samples of deck forecast whose highest point sets the waiting altitude after a missed crest."""
     HEAVE_MEMORY = 30.0
     """s of the vessel's log before the episode whose highest heave sets the first hover altitude."""
+    REPLAN_MARGIN = 0.2
+    """s before the final segment from which the approach parabola is kept instead of planned again."""
 
     def _make_ocp(self, rk4_steps: int) -> LandingOCP:
         return LandingOCP(self.quadrotor, self.horizon, self.sample_time, rk4_steps, disturbance=True,
-                          tilt_limit=self.tilt_limit)
+                          tilt_limit=self.tilt_limit, q_u=np.diag([self.thrust_rate_weight, 1.0, 1.0, 1.0]))
 
     # --- episode -----------------------------------------------------------------------------
     def reset(self, briefing: Briefing) -> None:
@@ -171,6 +195,7 @@ class RobustNMPC(SwitchedNMPC):
                                         self.model_error)
         self._start_episode()
         self._committed = False  # a target crest has been inside the horizon (the descent began)
+        self._approach: float | None = None  # the approach parabola's coefficient, m/s^2 (see _landing_gap)
         self._disturbance = np.zeros(3)
         self._x_prev: np.ndarray | None = None
         self._pad_xy = np.zeros(2)  # sensor mode: the pad's horizontal position in our frame (0 at t = 0)
@@ -218,10 +243,13 @@ class RobustNMPC(SwitchedNMPC):
         if self._yaw is not None:
             yaw = self._yaw + math.remainder(yaw - self._yaw, 2 * math.pi)
         self._yaw = yaw
+        # Vertical speed: the GNSS's averaged with the relative sensor's plus the forecast deck heave rate (two
+        # independent 5 cm/s readings; the closing speed on the deck is what sets the impact).
+        vz = 0.5 * (float(own_v[2]) + float(rel[5]) + float(self.predictor.heave_rate_forecast([0.0])[0]))
         # Height from the deck's (mean + heave now + our height above it): what decides the touchdown is the
         # height above the deck, measured directly (relative position, rangefinder), not the GNSS altitude.
         return np.array([rel[0] + self._pad_xy[0], rel[1] + self._pad_xy[1], self._deck_mean + heave_now + height,
-                         own_v[0], own_v[1], own_v[2], obs[6], obs[7], yaw, obs[9], obs[10], obs[11]], dtype=float)
+                         own_v[0], own_v[1], vz, obs[6], obs[7], yaw, obs[9], obs[10], obs[11]], dtype=float)
 
     def _relative_height(self, obs: np.ndarray, rel: np.ndarray, clearance_index: int) -> float:
         """The centroid's height above the pad: the relative-position reading, averaged over the deck with the
@@ -268,6 +296,12 @@ class RobustNMPC(SwitchedNMPC):
         lead = min(max(time - self.time, 0.0), self.predictor.horizon)
         return self._deck_mean + float(self.predictor.forecast([lead])[0, 0])
 
+    def _deck_rates(self, times: np.ndarray) -> np.ndarray:
+        """The deck's heave rate at ``times`` (the forecast's in sensor mode)."""
+        if not self.sensor_mode:
+            return np.array([self.scenario.deck.heave_rate(float(time)) for time in times])
+        return self.predictor.heave_rate_forecast(np.clip(times - self.time, 0.0, self.predictor.horizon))
+
     def _deck_heights(self, times: np.ndarray) -> np.ndarray:
         """The deck's height at ``times`` (the forecast's in sensor mode), vectorised."""
         if not self.sensor_mode:
@@ -295,6 +329,7 @@ class RobustNMPC(SwitchedNMPC):
             # horizon (a forecast's far maxima come and go); after a miss, the next one from where we are.
             after = self.sample_time if self._committed else self.min_descent_time
             self._target_peak = self._next_peak(after)
+            self._approach = None
         elif self.sensor_mode:  # refine the target as the forecast sharpens
             refined = self._next_peak(max(self._target_peak - t - 0.4, 0.0))
             if refined is not None and abs(refined - self._target_peak) < 0.6:
@@ -324,11 +359,29 @@ class RobustNMPC(SwitchedNMPC):
                 ref_b[0:2] -= (offset * (1.0 - self.carrot / distance))[:, None]
         ref_a = ref_b.copy()
         peak = self._target_peak
-        if peak is not None:  # a glide path through the crest at the peak time, descending at landing_speed
-            crest = self._deck_height_at(peak) + self.quadrotor.gear_height - self.touchdown_margin
-            ref_a[2] = crest - self.landing_speed * (times - peak)
-            ref_a[5] = -self.landing_speed
+        if peak is not None:  # close on the deck, reaching it at the peak time at landing_speed
+            deck, rate = self._deck_heights(times), self._deck_rates(times)
+            surface = deck + self.quadrotor.gear_height - self.touchdown_margin
+            gap, closing = self._landing_gap(peak - times, surface[0])
+            ref_a[2] = np.minimum(surface + gap, ref_b[2])
+            ref_a[5] = np.where(ref_a[2] < ref_b[2], rate - closing, 0.0)
         return ref_b, ref_a
+
+    def _landing_gap(self, to_peak: np.ndarray, surface_now: float) -> tuple[np.ndarray, np.ndarray]:
+        """The reference's height above the deck and its closing speed, ``to_peak`` s before the peak.
+
+        ``s tau`` over the final segment (``tau <= final_time``), plus ``c (tau - final_time)^2`` before it,
+        where ``c`` puts the reference at the quadrotor's height now (at most ``closing_deceleration / 2``),
+        planned again each sample until :attr:`REPLAN_MARGIN` before the final segment.
+        """
+        s, final = self.landing_speed, self.final_time
+        before = to_peak[0] - final
+        if self._approach is None or before > self.REPLAN_MARGIN:
+            height = (self._x_prev[2] - surface_now) if self._x_prev is not None else math.inf
+            c = (height - s * to_peak[0]) / max(before, self.sample_time) ** 2
+            self._approach = float(np.clip(c, 0.0, 0.5 * self.closing_deceleration))
+        far = np.maximum(to_peak - final, 0.0)
+        return s * to_peak + self._approach * far * far, s + 2.0 * self._approach * far
 
     def diagnostics(self) -> dict:
         """The parent's, the disturbance estimate and, in sensor mode, the deck forecasts made each sample

@@ -102,6 +102,63 @@ def test_the_paper_episode_the_old_nmpc_misses_lands_on_the_peak_it_targets(robu
     assert new.times[-1] < old.times[-1] - 1.5
 
 
+class _HeightBiased(RobustNMPC):
+    """The robust NMPC with an altimeter that reads ``bias`` metres high."""
+
+    bias = 0.0
+
+    def state_from_observation(self, obs, t):
+        x = super().state_from_observation(obs, t)
+        x[2] += self.bias
+        return x
+
+
+def test_a_height_error_moves_the_touchdown_not_its_speed():
+    """The landing reference closes on the deck at landing_speed, so 2 cm of height error shifts the touchdown by
+    about 2 cm / 0.15 m/s. (The glide path fixed in space it replaced touched down at 0.5 m/s with the altimeter
+    2 cm high, and never with it 2 cm low: the crest passed under the gear each time.)"""
+    controller = _HeightBiased()
+    times = {}
+    for bias in (-0.02, 0.02):
+        controller.bias = bias
+        landings = [_run(controller, s).landing for s in make_suite("paper", 2, 10_000)]
+        assert all(landing is not None and landing.success for landing in landings)
+        assert max(abs(landing.impact_velocity) for landing in landings) < 0.2
+        times[bias] = np.mean([landing.peak_time_error for landing in landings])
+    assert 0.15 < times[-0.02] - times[0.02] < 0.4  # believing itself low, it meets the deck later
+
+
+def test_the_landing_reference_starts_at_the_quadrotor_and_meets_the_deck_at_landing_speed():
+    controller = RobustNMPC()
+    controller._start_episode()
+    controller._approach, controller._x_prev = None, np.zeros(12)
+    controller._x_prev[2] = 0.9  # 0.9 m above the deck's surface, the peak 1.5 s ahead
+    to_peak = 1.5 - 0.1 * np.arange(21)
+    gap, closing = controller._landing_gap(to_peak, 0.0)
+    assert gap[0] == pytest.approx(0.9)
+    assert gap[15] == pytest.approx(0.0) and closing[15] == pytest.approx(controller.landing_speed)
+    final = to_peak <= controller.final_time + 1e-9
+    np.testing.assert_allclose(closing[final], controller.landing_speed)  # the last 0.4 s at constant speed
+    assert np.all(np.diff(closing) <= 1e-12) and np.all(np.diff(gap) < 0)
+    controller._x_prev[2] = 9.0  # far above: the parabola is capped at the largest closing deceleration
+    controller._approach = None
+    _, closing = controller._landing_gap(to_peak, 0.0)
+    assert (-np.diff(closing)).max() / 0.1 == pytest.approx(controller.closing_deceleration)
+
+
+def test_lands_softly_on_the_paper_sea_through_sensors(robust):
+    """The issue's floor on the paper's steep sea (deck acceleration 5.2 m/s^2 at the crest): median |impact| <=
+    0.3 m/s through sensors with wind and mismatch (the inertial glide path measured 0.42 here)."""
+    impacts = []
+    for i, scenario in enumerate(make_suite("paper", 8, 10_000)):
+        world = world_kwargs(scenario)
+        episode = run_episode(robust, scenario, env_kwargs=condition_kwargs("sensors", world),
+                              seed=episode_seed(10_000, i))
+        assert episode.landing is not None and episode.landing.success, episode.termination_reason
+        impacts.append(abs(episode.landing.impact_velocity))
+    assert np.median(impacts) <= 0.25
+
+
 def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="tilt_limit"):
         RobustNMPC(tilt_limit=2.0)
@@ -113,6 +170,12 @@ def test_bad_arguments_are_refused():
         RobustNMPC(wait_for_peak=False)
     with pytest.raises(ValueError, match="wait_clearance"):
         RobustNMPC(wait_clearance=0.0)
+    with pytest.raises(ValueError, match="final_time"):
+        RobustNMPC(final_time=-0.1)
+    with pytest.raises(ValueError, match="closing_deceleration"):
+        RobustNMPC(closing_deceleration=0.0)
+    with pytest.raises(ValueError, match="thrust_rate_weight"):
+        RobustNMPC(thrust_rate_weight=float("nan"))
     assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
 
 
