@@ -32,7 +32,8 @@ and adds what the paper's model-exact setting did not need:
   Until the target is inside the horizon it is searched again each sample (a forecast's far maxima
   come and go). A peak passed without touchdown is replaced by the next one at once, from where the
   quadrotor is; while that one is beyond the horizon the quadrotor waits ``wait_clearance`` above the
-  highest the deck will be in the next 3 s, not back at the hover altitude.
+  highest the deck will be in the next 3 s, not back at the hover altitude. After such a miss each
+  target is kept ``after_miss_hold`` past its peak, so a missed crest costs one period, not many.
 """
 
 from __future__ import annotations
@@ -121,13 +122,17 @@ class RobustNMPC(SwitchedNMPC):
         quadrotor's height until 0.2 s before the final segment, then kept.
     thrust_rate_weight : weight of the collective thrust's change per sample in the OCP, 1/N^2 (the torques'
         stay at the paper's 1).
+    after_miss_hold : once a crest has passed without touchdown, each later target is kept this long (s) past
+        its peak, the reference still closing on the falling deck, before the next one replaces it: a quadrotor
+        that follows the deck a few centimetres high (a tracking lag, seen under airframe mismatch) then meets
+        it just after the crest instead of missing crest after crest.
     """
 
     def __init__(self, *args, tilt_limit: float = math.radians(35.0), carrot: float = 1.5,
                  hover_clearance: float = 1.0, force_walk: float = 0.5, estimate_disturbance: bool = True,
                  landing_speed: float = 0.15, model_error: float = 0.5, wait_clearance: float = 0.3,
                  final_time: float = 0.4, closing_deceleration: float = 2.0, thrust_rate_weight: float = 0.01,
-                 **kwargs) -> None:
+                 after_miss_hold: float = 0.3, **kwargs) -> None:
         if not 0.05 <= tilt_limit <= 1.2:
             raise ValueError(f"tilt_limit must be in [0.05, 1.2] rad, got {tilt_limit!r}")
         self.tilt_limit = tilt_limit
@@ -142,7 +147,10 @@ class RobustNMPC(SwitchedNMPC):
             raise ValueError(f"closing_deceleration must be > 0 m/s^2, got {closing_deceleration!r}")
         if not thrust_rate_weight > 0:
             raise ValueError(f"thrust_rate_weight must be > 0, got {thrust_rate_weight!r}")
+        if not 0.0 <= after_miss_hold <= 1.0:
+            raise ValueError(f"after_miss_hold must be in [0, 1] s, got {after_miss_hold!r}")
         self.final_time, self.closing_deceleration = final_time, closing_deceleration
+        self.after_miss_hold = after_miss_hold
         self.thrust_rate_weight = thrust_rate_weight
         super().__init__(*args, **kwargs)
         if not carrot > 0:
@@ -195,6 +203,7 @@ class RobustNMPC(SwitchedNMPC):
                                         self.model_error)
         self._start_episode()
         self._committed = False  # a target crest has been inside the horizon (the descent began)
+        self._missed = False  # a crest has passed without touchdown (see after_miss_hold)
         self._approach: float | None = None  # the approach parabola's coefficient, m/s^2 (see _landing_gap)
         self._disturbance = np.zeros(3)
         self._x_prev: np.ndarray | None = None
@@ -324,7 +333,10 @@ class RobustNMPC(SwitchedNMPC):
         if not self._aligned:
             return 1, -1, self.horizon + 1, 1.0
         beyond = self._target_peak is not None and self._target_peak - t > self.horizon * self.sample_time
-        if self._target_peak is None or t > self._target_peak + 0.5 * self.sample_time or beyond:
+        hold = self.after_miss_hold if self._missed else 0.5 * self.sample_time
+        if self._target_peak is not None and self._committed and t > self._target_peak + hold:
+            self._missed = True  # a crest passed without touchdown
+        if self._target_peak is None or t > self._target_peak + hold or beyond:
             # The first peak far enough ahead to descend to it, searched again each sample until it is inside the
             # horizon (a forecast's far maxima come and go); after a miss, the next one from where we are.
             after = self.sample_time if self._committed else self.min_descent_time

@@ -159,6 +159,18 @@ def test_lands_softly_on_the_paper_sea_through_sensors(robust):
     assert np.median(impacts) <= 0.25
 
 
+def test_a_missed_crest_costs_one_period_not_the_episode(robust):
+    """Paper-suite episode 5 (seed 0) through sensors: the quadrotor follows the deck 3-5 cm high (its airframe
+    differs from the model) and misses its first crest. Without ``after_miss_hold`` it missed every crest after
+    it too, following the deck a few centimetres high until the time limit."""
+    scenario = make_suite("paper", 6, 0)[5]
+    world = world_kwargs(scenario)
+    episode = run_episode(robust, scenario, env_kwargs=condition_kwargs("sensors", world), seed=episode_seed(0, 5))
+    assert episode.landing is not None and episode.landing.success, episode.termination_reason
+    assert episode.times[-1] < 8.0  # its first target crest was at 4.5 s; the encounter period is 1.95 s
+    assert episode.landing.peak_time_error > 0.0  # it met the deck just after the crest
+
+
 def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="tilt_limit"):
         RobustNMPC(tilt_limit=2.0)
@@ -176,6 +188,8 @@ def test_bad_arguments_are_refused():
         RobustNMPC(closing_deceleration=0.0)
     with pytest.raises(ValueError, match="thrust_rate_weight"):
         RobustNMPC(thrust_rate_weight=float("nan"))
+    with pytest.raises(ValueError, match="after_miss_hold"):
+        RobustNMPC(after_miss_hold=2.0)
     assert math.isclose(RobustNMPC().tilt_limit, math.radians(35.0))
 
 
