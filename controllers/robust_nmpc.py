@@ -299,12 +299,6 @@ class RobustNMPC(SwitchedNMPC):
         lead, _ = self.predictor.next_peak(min_lead=after, max_lead=min(after + 15.0, self.predictor.horizon))
         return None if not math.isfinite(lead) else t + lead
 
-    def _deck_height_at(self, time: float) -> float:
-        if not self.sensor_mode:
-            return self.scenario.deck.height(time)
-        lead = min(max(time - self.time, 0.0), self.predictor.horizon)
-        return self._deck_mean + float(self.predictor.forecast([lead])[0, 0])
-
     def _deck_rates(self, times: np.ndarray) -> np.ndarray:
         """The deck's heave rate at ``times`` (the forecast's in sensor mode)."""
         if not self.sensor_mode:
