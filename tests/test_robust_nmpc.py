@@ -103,7 +103,7 @@ def test_the_paper_episode_the_old_nmpc_misses_lands_on_the_peak_it_targets(robu
 
 
 class _HeightBiased(RobustNMPC):
-    """The robust NMPC with an altimeter that reads ``bias`` metres high."""
+    """The robust NMPC whose height estimate, as the OCP gets it, reads ``bias`` metres high."""
 
     bias = 0.0
 
