@@ -23,7 +23,7 @@ and adds what the paper's model-exact setting did not need:
   its height above the deck (the forecast's in sensor mode) closes at ``landing_speed`` over the last
   ``final_time`` before the peak, and before that falls on a parabola planned from where the quadrotor
   is, decelerating the closing speed at most ``closing_deceleration``. The quadrotor thus follows the
-  deck's heave in the last second, and the impact speed is the closing speed whatever the height
+  deck's heave as it descends, and the impact speed is the closing speed whatever the height
   error: an error of a centimetre moves the touchdown by a few hundredths of a second. (A glide path
   fixed in space, which we used before, meets a crest whose deck accelerates at ``A omega^2`` at
   ``s + A omega^2 |dt|``: on the paper's sea 50 ms early is 0.41 m/s.) Following the deck needs the
@@ -328,9 +328,9 @@ class RobustNMPC(SwitchedNMPC):
             return 1, -1, self.horizon + 1, 1.0
         beyond = self._target_peak is not None and self._target_peak - t > self.horizon * self.sample_time
         hold = self.after_miss_hold if self._missed else 0.5 * self.sample_time
-        if self._target_peak is not None and self._committed and t > self._target_peak + hold:
-            self._missed = True  # a crest passed without touchdown
-        if self._target_peak is None or t > self._target_peak + hold or beyond:
+        passed = self._target_peak is not None and t > self._target_peak + hold
+        self._missed = self._missed or (passed and self._committed)  # a crest passed without touchdown
+        if self._target_peak is None or passed or beyond:
             # The first peak far enough ahead to descend to it, searched again each sample until it is inside the
             # horizon (a forecast's far maxima come and go); after a miss, the next one from where we are.
             after = self.sample_time if self._committed else self.min_descent_time
