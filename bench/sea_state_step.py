@@ -10,6 +10,11 @@ spectrum draw, RAO evaluation, the episode's crest, the Scenario's objects), the
 env-steps per s over 300 steps (one episode: every env's autoreset, by ``SeaStateSampler.prepare``, falls
 inside the window) in both action modes, and the cost per component (the slope of step time over M).
 
+The same hovering run of the paper's world (``ShipLanding-Attitude-v0`` and ``ShipLanding-v0``: the same
+quadrotor, RK4 and attitude loop, one wave on a point float) is timed in the same session, as the
+reference this machine gives: a shared machine's speed varies 2-3x from day to day, while the ratio of
+the two worlds does not.
+
     python -m bench.sea_state_step [--components 16,32,64] [--steps 20000] [--repeats 3] [--vector 1024]
 """
 
@@ -30,7 +35,10 @@ from shiplanding_env.samplers import SeaStateSampler
 
 ENV_ID = "ShipLanding-SeaState-Attitude-v0"
 TORQUES_ID = "ShipLanding-SeaState-v0"
-HOVER = {ENV_ID: np.zeros(4), TORQUES_ID: np.array([QuadrotorParams().mass * GRAVITY, 0.0, 0.0, 0.0])}
+PAPER_IDS = {ENV_ID: "ShipLanding-Attitude-v0", TORQUES_ID: "ShipLanding-v0"}
+"""The paper world's id in each action mode (the machine's reference)."""
+_THRUST = np.array([QuadrotorParams().mass * GRAVITY, 0.0, 0.0, 0.0])
+HOVER = {ENV_ID: np.zeros(4), TORQUES_ID: _THRUST, "ShipLanding-Attitude-v0": np.zeros(4), "ShipLanding-v0": _THRUST}
 """The hovering action of each id: attitude 0 (thrust m g, level), or the torque mode's thrust m g."""
 
 
@@ -43,12 +51,12 @@ def measure_single(components: int, steps: int, seed: int) -> tuple[float, float
     return step_rate, reset_rate
 
 
-def measure_vector(env_id: str, components: int, num_envs: int, steps: int, seed: int) -> float:
+def measure_vector(env_id: str, components: int | None, num_envs: int, steps: int, seed: int) -> float:
     """Env-steps per second of the native vector env, hovering, over ``steps`` vector steps (at least one
     episode, 300 steps: every env's reset falls inside the window, so the rate is the steady state's,
-    resets included)."""
-    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
-                       scenario_sampler=SeaStateSampler(components=components))
+    resets included). ``components`` None: the id's own sampler (the paper world's)."""
+    kwargs = {} if components is None else {"scenario_sampler": SeaStateSampler(components=components)}
+    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
     env.reset(seed=seed)
     hover = np.tile(HOVER[env_id], (num_envs, 1))
     env.step(hover)
@@ -71,6 +79,10 @@ def run(components=(16, 32, 64), steps: int = 20_000, repeats: int = 3, vector: 
             for key, env_id in (("vector_steps_per_s", ENV_ID), ("vector_torques_steps_per_s", TORQUES_ID)):
                 results[m][key] = statistics.median(
                     measure_vector(env_id, m, vector, steps=300, seed=r) for r in range(repeats))
+    if vector:
+        for key, env_id in (("paper_vector_steps_per_s", ENV_ID), ("paper_vector_torques_steps_per_s", TORQUES_ID)):
+            results[key] = statistics.median(
+                measure_vector(PAPER_IDS[env_id], None, vector, steps=300, seed=r) for r in range(repeats))
     if len(components) > 1:
         ms = np.array(components, dtype=float)
         micros = np.array([1e6 / results[m]["step_per_s"] for m in components])
@@ -101,6 +113,14 @@ def main() -> None:
             line += (f"   vector N={args.vector}: attitude {r['vector_steps_per_s']:>9,.0f}, torques "
                      f"{r['vector_torques_steps_per_s']:>9,.0f} env-steps/s")
         print(line)
+    if "paper_vector_steps_per_s" in results:
+        paper, paper_torques = results["paper_vector_steps_per_s"], results["paper_vector_torques_steps_per_s"]
+        print(f"  paper world ({PAPER_IDS[ENV_ID]}, {PAPER_IDS[TORQUES_ID]}), hovering, vector N={args.vector}: "
+              f"attitude {paper:>9,.0f}, torques {paper_torques:>9,.0f} env-steps/s")
+        for m in components:
+            r = results[m]
+            print(f"  M={m:<4} sea-state / paper world: attitude {r['vector_steps_per_s'] / paper:.2f}, torques "
+                  f"{r['vector_torques_steps_per_s'] / paper_torques:.2f}")
     if "per_component_us" in results:
         print(f"  step time = {results['fixed_us']:.2f} us + {results['per_component_us']:.3f} us per component")
 

@@ -179,11 +179,18 @@ def sample_paper_scenario(rng: np.random.Generator) -> Scenario:
 
 def _hover_start(rng: np.random.Generator) -> dict:
     """Quadrotor start: hovering 2-4 m from the vessel at any bearing, 2-3 m up."""
-    distance, bearing, altitude = rng.uniform(2.0, 4.0), rng.uniform(0.0, 2 * math.pi), rng.uniform(2.0, 3.0)
-    roll, pitch = rng.uniform(-0.05, 0.05, size=2)
+    return _hover_start_from(rng.random(6))
+
+
+def _hover_start_from(u) -> dict:
+    """:func:`_hover_start` from its 6 U(0, 1) draws ``u``: ``rng.uniform(low, high)`` is
+    ``low + (high - low) * rng.random()``, so the numbers are the same."""
+    distance, bearing, altitude = 2.0 + (4.0 - 2.0) * u[0], 2 * math.pi * u[1], 2.0 + (3.0 - 2.0) * u[2]
+    roll, pitch = -0.05 + (0.05 - -0.05) * u[3], -0.05 + (0.05 - -0.05) * u[4]
+    yaw = -math.pi / 6 + (math.pi / 6 - -math.pi / 6) * u[5]
     return {
-        "quad_position": (distance * math.cos(bearing), distance * math.sin(bearing), altitude),
-        "quad_attitude": (float(roll), float(pitch), float(rng.uniform(-math.pi / 6, math.pi / 6))),
+        "quad_position": (float(distance * math.cos(bearing)), float(distance * math.sin(bearing)), float(altitude)),
+        "quad_attitude": (float(roll), float(pitch), float(yaw)),
     }
 
 
@@ -212,21 +219,33 @@ class RandomSeaSampler(ScenarioSampler):
 
 
 SEA_STATE_COMPONENTS = 32
-"""Wave components of the sea-state ids: the most that keeps a single env above 50,000 steps/s here."""
+"""Wave components of the sea-state ids: the least the irregular-sea issue allows (the speed floors' M)."""
 
 
-class SeaStateSampler(ScenarioSampler):
+class SeaStateSampler(UniformScenarioSampler):
     """Irregular seas of WMO sea-state codes on a deck that heaves, rolls and pitches.
 
     Per episode: a code drawn uniformly from ``codes``; Hs and Tp uniform in its preset's ranges
     (:func:`shiplanding_env.spectra.sea_state`), a JONSWAP spectrum (gamma 3.3) with cos-2s spreading
     (s = 10) about a mean direction U(0, 360) deg, ``components`` components drawn from it (default 32:
-    ``python -m bench.sea_state_step`` measured 65,000 single-env steps/s at 32, 46,000 at 64); the vessel at
+    the issue's least; the cost per component is in ``python -m bench.sea_state_step``); the vessel at
     U(0, 1) m/s at a heading U(0, 360) deg, its pad 0.40 m above the centre of rotation (the shipped
     hull's deck height) on the ``deck`` model (``"rao"``: the box-barge USV's RAOs; ``"wave_slope"``);
     the quadrotor hovering 2-4 m from the vessel at any bearing, 0.5-1.5 m above the reference
     altitude, which is 1 m above the highest the pad reaches in the episode (``Scenario.crest``).
+
+    A scenario is made from ``draws = 13 + 3 components`` U(0, 1) variates, in the order of the
+    generator calls it replaced: the code, the mean direction, the spectrum's three (Hs, Tp, one
+    unused), the components' frequencies, directions and phases, the vessel's speed and heading,
+    the start's six. :meth:`fill` makes the worlds of many scenarios at once (the native vector
+    env's resets): the spectrum's numpy arithmetic once for all of them
+    (:func:`~shiplanding_env.spectra.components_from_uniform_rows`), then the RAO lookup, the
+    packing and the crest search compiled, in parallel. :meth:`from_uniforms` (and so ``sample``)
+    runs the same code for one scenario and builds its :class:`Scenario`, so the single env, the
+    vector env and the Scenario share one world bit for bit.
     """
+
+    queue_block = 1  # the vector env prepares one scenario ahead per env (a world is M floats * 12)
 
     def __init__(self, codes=(2, 3, 4), components: int = SEA_STATE_COMPONENTS, deck: str = "rao") -> None:
         from shiplanding_env.spectra import SEA_STATES
@@ -243,22 +262,26 @@ class SeaStateSampler(ScenarioSampler):
             raise ValueError(f"SeaStateSampler deck must be 'rao' or 'wave_slope', got {deck!r}")
         self.codes, self.components, self.deck = codes, components, deck
         self.max_components = components
+        self.draws = 13 + 3 * components
         self._deck_model = RaoDeck() if deck == "rao" else WaveSlopeDeck()
-        self._rao_tables = None  # the RAO table's arrays for prepare(), on first use
+        self._rao_tables = None  # the RAO table's arrays for the compiled lookup, on first use
 
     def __repr__(self) -> str:
         return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r})"
 
-    def sample(self, rng: np.random.Generator) -> Scenario:
-        from shiplanding_env.spectra import SpectralComponents, SpectralSea
+    def from_uniforms(self, u) -> Scenario:
+        from shiplanding_env.spectra import SpectralComponents, SpectralSea, sea_state
 
-        spectrum, arrays, vessel, start = self._draw(rng)
-        sea = SpectralSea(SpectralComponents(*arrays), spectrum)  # SpectralSea.draw(spectrum, m, rng)
-        # The world (gear height 0, as DeckMotion packs it) and crest by the compiled code prepare() runs, so
-        # the single env, the vector env and the Scenario share one world, bit for bit.
-        world, state = np.zeros(world_size(self.components)), np.zeros(12)
-        crest = self._fill(arrays, vessel, spectrum, 0.0, start, world, state)
+        u = np.asarray(u, dtype=np.float64).reshape(1, self.draws)
+        world, state = np.zeros((1, world_size(self.components))), np.zeros((1, 12))
+        parts = self._parts(u)
+        # The world (gear height 0, as DeckMotion packs it) and crest by the compiled code fill() runs.
+        crest = self._fill_rows(parts, 0.0, world, state, np.zeros(1, dtype=np.int64))[0]
+        world = world[0]
         world[W_EPISODE_CREST] = 0.0
+        (code, hs, tp, drawn_direction, vessel, start), arrays = parts[0][0], parts[1]
+        spectrum = sea_state(code).spectrum(hs, tp, mean_direction=drawn_direction)
+        sea = SpectralSea(SpectralComponents(*(a[0] for a in arrays)), spectrum)
         remember_deck(sea, vessel, self._deck_model, DeckMotion.from_world(sea, vessel, self._deck_model, world),
                       crest)
         x, y, lift = *start["quad_position"][:2], start["quad_position"][2] - 2.0  # U(0, 1)
@@ -266,79 +289,67 @@ class SeaStateSampler(ScenarioSampler):
         return Scenario(sea=sea, vessel=vessel, deck_model=self._deck_model, reference_altitude=reference,
                         start=StartState(position=(x, y, reference + 0.5 + lift), attitude=start["quad_attitude"]))
 
-    def _draw(self, rng: np.random.Generator):
-        """Everything a scenario draws from ``rng``, in order: ``(spectrum, (kx, ky, amplitude, phase), vessel,
-        start)``; the components as :meth:`SeaSpectrum.draw_components` makes them (its draws, then its
-        arithmetic)."""
-        from shiplanding_env.spectra import TWO_PI, sea_state
-
-        code = self.codes[min(int(rng.random() * len(self.codes)), len(self.codes) - 1)]
-        spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
-        m = self.components
-        u_frequency, u_direction, phase = rng.random(m), rng.random(m), rng.uniform(0.0, TWO_PI, m)
-        arrays = spectrum.components_from_uniforms(u_frequency, u_direction, phase)
-        speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
-        vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                        deck_offset=DECK_HEIGHT)
-        return spectrum, arrays, vessel, _hover_start(rng)
-
-    def _fill(self, arrays, vessel: Vessel, spectrum, gear_height: float, start: dict, world: np.ndarray,
-              state: np.ndarray) -> float:
-        """Write the world array (with ``gear_height``) and the initial state of these parts (``arrays`` =
-        ``(kx, ky, amplitude, phase)``) in place, compiled (:mod:`shiplanding_env.sea_state_reset`); return the
-        episode's crest."""
+    def fill(self, uniforms, worlds, states, gear_height, indices) -> None:
         from shiplanding_env import sea_state_reset as fast
 
-        rao_response, fill_world, _ = fast.compiled()
-        kx, ky, amplitude, phase = arrays
-        if self.deck == "rao":
-            if self._rao_tables is None:
-                self._rao_tables = fast.response_tables(self._deck_model.rao_table())
-            response = np.empty((kx.shape[0], 6))
-            rao_response(kx, ky, *vessel.velocity, vessel.heading, *self._rao_tables, response)
-        else:
-            response = fast.wave_slope_response(kx, ky, vessel.heading)
-        (x, y, altitude), attitude = start["quad_position"], start["quad_attitude"]
-        return fill_world(world, state, kx, ky, amplitude, phase,
-                          np.array([*vessel.position, *vessel.velocity, vessel.deck_offset, vessel.deck_radius,
-                                    vessel.pad_radius, vessel.heading]),
-                          response, spectrum.hs, spectrum.tp, float(gear_height), CREST_HORIZON, 0.05,
-                          np.array([x, y, altitude - 2.0, *attitude]))
+        indices = np.asarray(indices, dtype=np.int64)
+        if not len(indices):
+            return
+        crests = self._fill_rows(self._parts(uniforms[indices]), float(gear_height), worlds, states, indices)
+        rows = worlds[indices]
+        period = rows[:, W_PERIOD]
+        fine = np.isfinite(period) & (period <= 60.0) & (crests + 1.0 <= 15.0)
+        for row, i in enumerate(indices):  # a draw the Scenario would refuse is refused with its message
+            if not (fine[row] and fast.compiled()[2](worlds[i]) <= 20.0):
+                self.from_uniforms(uniforms[i])
 
-    def prepare(self, rng: np.random.Generator, gear_height: float, world: np.ndarray, state: np.ndarray):
-        """The next scenario's world array (``Scenario.world_array(gear_height)``) and initial state, in place,
-        drawing from ``rng`` exactly what :meth:`sample` draws; returns a :class:`PreparedScenario` that builds
-        the :class:`Scenario` itself when asked (``scenario()``).
+    def _parts(self, u: np.ndarray):
+        """The scenarios of the rows of ``u`` (n, draws): ``([(code, hs, tp, drawn mean direction, vessel,
+        start)] per row, (kx, ky, amplitude, phase) (n, m) each)``, with the arithmetic of the generator calls
+        and objects they replace (``SeaStatePreset.sample_spectrum``, ``SeaSpectrum``, :func:`_hover_start`)."""
+        from shiplanding_env.spectra import DEFAULT_GAMMA, DEFAULT_SPREADING, SEA_STATES, TWO_PI, \
+            components_from_uniform_rows, wrap_angle
 
-        The native vector env's resets: the same draws as :meth:`sample` (:meth:`_draw`) with no object per
-        component; the RAO lookup, the packing and the crest search by the same compiled code, so the world is
-        the Scenario's bit for bit. A draw that :meth:`sample` would refuse is refused the same way.
-        """
+        m, count = self.components, len(self.codes)
+        rows, seas = [], []
+        drawn = 0.0 + (2 * math.pi - 0.0) * u[:, 1]  # rng.uniform(0, 2 pi): the mean direction
+        wrapped = wrap_angle(drawn)  # what SeaSpectrum stores
+        for r in range(u.shape[0]):
+            code = self.codes[min(int(u[r, 0] * count), count - 1)]
+            preset = SEA_STATES[code]
+            hs = float(preset.hs_range[0] + u[r, 2] * (preset.hs_range[1] - preset.hs_range[0]))
+            tp = float(preset.tp_range[0] + u[r, 3] * (preset.tp_range[1] - preset.tp_range[0]))
+            speed, heading = float(0.0 + (1.0 - 0.0) * u[r, 5 + 3 * m]), float(0.0 + (2 * math.pi - 0.0) * u[r, 6 + 3 * m])
+            vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
+                            deck_offset=DECK_HEIGHT)
+            rows.append((code, hs, tp, float(drawn[r]), vessel, _hover_start_from(u[r, 7 + 3 * m:])))
+            seas.append((hs, tp, float(wrapped[r])))
+        phase = 0.0 + (TWO_PI - 0.0) * u[:, 5 + 2 * m:5 + 3 * m]
+        arrays = components_from_uniform_rows(seas, "jonswap", DEFAULT_GAMMA, DEFAULT_SPREADING, u[:, 5:5 + m],
+                                              u[:, 5 + m:5 + 2 * m], phase)
+        return rows, arrays
+
+    def _fill_rows(self, parts, gear_height: float, worlds: np.ndarray, states: np.ndarray,
+                   indices: np.ndarray) -> np.ndarray:
+        """Write ``worlds[indices[r]]`` (with ``gear_height``) and ``states[indices[r]]`` of the scenario of row ``r``
+        of ``parts`` (:meth:`_parts`), compiled and in parallel (:mod:`shiplanding_env.sea_state_reset`); return
+        the crests."""
         from shiplanding_env import sea_state_reset as fast
 
-        token = PreparedScenario(self, rng)
-        spectrum, arrays, vessel, start = self._draw(rng)
-        crest = self._fill(arrays, vessel, spectrum, gear_height, start, world, state)
-        if not (np.isfinite(world[W_PERIOD]) and world[W_PERIOD] <= 60.0 and crest + 1.0 <= 15.0
-                and fast.compiled()[2](world) <= 20.0):
-            token.scenario()  # sample()'s refusal, with its message
-        return token
-
-
-class PreparedScenario:
-    """A scenario :meth:`SeaStateSampler.prepare` drew, kept as the generator state it was drawn from: the
-    :class:`Scenario` (what ``sample`` returns for that state) is built on the first ``scenario()`` call."""
-
-    def __init__(self, sampler: SeaStateSampler, generator: np.random.Generator) -> None:
-        self.sampler, self._scenario = sampler, None
-        self.bit_generator, self.generator_state = type(generator.bit_generator), generator.bit_generator.state
-
-    def scenario(self) -> Scenario:
-        if self._scenario is None:
-            rng = np.random.Generator(self.bit_generator(0))
-            rng.bit_generator.state = self.generator_state
-            self._scenario = self.sampler.sample(rng)
-        return self._scenario
+        rows, (kx, ky, amplitude, phase) = parts
+        if self.deck == "rao" and self._rao_tables is None:
+            self._rao_tables = fast.response_tables(self._deck_model.rao_table())
+        tables = self._rao_tables or fast.NO_TABLES
+        vessels = np.array([[*v.position, *v.velocity, v.deck_offset, v.deck_radius, v.pad_radius, v.heading]
+                            for _, _, _, _, v, _ in rows])
+        starts = np.array([[*s["quad_position"][:2], s["quad_position"][2] - 2.0, *s["quad_attitude"]]
+                           for *_, s in rows])
+        sea = np.array([[hs, tp] for _, hs, tp, *_ in rows])
+        crests = np.empty(len(rows))
+        fill = fast.compiled_rows(len(rows))
+        fill(indices, kx, ky, amplitude, phase, vessels, sea, starts, self.deck == "rao", *tables, float(gear_height),
+             CREST_HORIZON, 0.05, np.empty((len(rows), self.components, 6)), worlds, states, crests)
+        return crests
 
 
 DECK_HEIGHT = 0.40

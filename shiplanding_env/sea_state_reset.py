@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from shiplanding_env.params import GRAVITY
@@ -130,18 +131,49 @@ def fill_world(world, state, kx, ky, amplitude, phase, vessel, response, hs, tp,
     return crest
 
 
+def fill_rows(indices, kx, ky, amplitude, phase, vessels, sea, starts, rao, omega_grid, direction_grid, tables,
+              gear_height, crest_horizon, crest_step, response, worlds, states, crests):
+    """:func:`fill_world` for many scenarios, in parallel: row ``r`` of the drawn arrays (``vessels`` as
+    :func:`fill_world`'s ``vessel``, ``sea`` = (Hs, Tp), ``starts`` its ``start``) into ``worlds[indices[r]]`` and
+    ``states[indices[r]]``, its crest into ``crests[r]``; the deck's response from the RAO tables (``rao``) or the
+    wave slope, into the scratch ``response[r]`` (M, 6)."""
+    for r in numba.prange(indices.shape[0]):
+        i, vessel = indices[r], vessels[r]
+        if rao:
+            rao_response(kx[r], ky[r], vessel[2], vessel[3], vessel[7], omega_grid, direction_grid, tables,  # noqa: F821
+                         response[r])
+        else:
+            wave_slope_response_into(kx[r], ky[r], vessel[7], response[r])  # noqa: F821
+        crests[r] = fill_world(worlds[i], states[i], kx[r], ky[r], amplitude[r], phase[r], vessel,  # noqa: F821
+                               response[r], sea[r, 0], sea[r, 1], gear_height, crest_horizon, crest_step, starts[r])
+
+
+NO_TABLES = (np.zeros(2), np.zeros(2), np.zeros((3, 2, 2, 2)))
+"""Placeholder RAO tables for :func:`fill_rows` on the wave-slope deck (which reads none)."""
+
 _compiled: dict = {}
 
 
 def compiled():
     """The compiled ``(rao_response, fill_world, peak_heave_rate)`` (compiled on first use, cached on disk)."""
-    if not _compiled:
+    if "fill_world" not in _compiled:
         from shiplanding_env.simulator import WORLD, compile_with_world
 
         _compiled["rao_response"] = compile_with_world(rao_response, _search_right)
         _compiled["fill_world"] = compile_with_world(fill_world)
         _compiled["peak_heave_rate"] = WORLD["peak_heave_rate"]
     return _compiled["rao_response"], _compiled["fill_world"], _compiled["peak_heave_rate"]
+
+
+def compiled_rows(count: int):
+    """The compiled :func:`fill_rows` for ``count`` rows: over numba's threads from 2 rows on, else on this one."""
+    if "rows" not in _compiled:
+        from shiplanding_env.simulator import compile_with_world
+
+        helpers = (rao_response, _search_right, wave_slope_response_into, fill_world)
+        _compiled["rows"] = compile_with_world(fill_rows, *helpers, parallel=True)
+        _compiled["rows_serial"] = compile_with_world(fill_rows, *helpers, name="fill_rows_serial")
+    return _compiled["rows"] if count >= 2 else _compiled["rows_serial"]
 
 
 def response_tables(rao_table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -153,12 +185,10 @@ def response_tables(rao_table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             np.ascontiguousarray(rao_table.direction, dtype=np.float64), np.ascontiguousarray(tables))
 
 
-def wave_slope_response(kx, ky, heading) -> np.ndarray:
-    """:meth:`WaveSlopeDeck.response <shiplanding_env.sea.WaveSlopeDeck.response>` as (M, 6) re/im columns."""
+def wave_slope_response_into(kx, ky, heading, out):
+    """:meth:`WaveSlopeDeck.response <shiplanding_env.sea.WaveSlopeDeck.response>` of each component as the
+    (M, 6) re/im columns ``out``: heave 1, roll the slope across the vessel, pitch minus the slope along it."""
     c, s = math.cos(heading), math.sin(heading)
-    along, across = c * kx + s * ky, -s * kx + c * ky
-    out = np.zeros((kx.shape[0], 6))
-    out[:, 0] = 1.0
-    out[:, 3] = across
-    out[:, 5] = -along
-    return out
+    for j in range(kx.shape[0]):
+        along, across = c * kx[j] + s * ky[j], -s * kx[j] + c * ky[j]
+        out[j, 0], out[j, 1], out[j, 2], out[j, 3], out[j, 4], out[j, 5] = 1.0, 0.0, 0.0, across, 0.0, -along

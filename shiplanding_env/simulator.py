@@ -123,13 +123,15 @@ _pad, surface_rate_bounds = WORLD["_pad"], WORLD["surface_rate_bounds"]
 _derivative = numba.njit(inline="always", **_JIT)(state_derivative)
 
 
-def compile_with_world(function, *helpers):
-    """Compile ``function`` (plain scalar code calling the world functions and ``helpers``) with numba."""
+def compile_with_world(function, *helpers, parallel: bool = False, name: str | None = None):
+    """Compile ``function`` (plain scalar code calling the world functions and ``helpers``) with numba, over
+    numba's threads with ``parallel`` (its ``numba.prange`` loops). ``name`` renames the compiled copy: numba's
+    cache keys compiled code by name, so a second compilation of one function needs one of its own."""
     compiled_helpers = _compile_all({h.__name__: h for h in helpers}, WORLD)
     namespace = dict(function.__globals__, **WORLD, **compiled_helpers)
-    copy = types.FunctionType(function.__code__, namespace, function.__name__, function.__defaults__)
-    copy.__qualname__ = function.__qualname__
-    return numba.njit(**_JIT)(copy)
+    copy = types.FunctionType(function.__code__, namespace, name or function.__name__, function.__defaults__)
+    copy.__qualname__ = name or function.__qualname__
+    return numba.njit(parallel=parallel, **_JIT)(copy)
 
 
 CONTACT_NONE, CONTACT_DECK, CONTACT_WATER, INVALID_ACTION = 0, 1, 2, -1

@@ -102,12 +102,7 @@ def pierson_moskowitz(omega, hs: float, tp: float):
     Returns a float for a scalar ``omega``, else an array of its shape.
     """
     hs, tp, w = _positive("hs", hs, "m"), _positive("tp", tp, "s"), _omega_array(omega)
-    wp = TWO_PI / tp
-    out = np.zeros_like(w)
-    pos = w > 0.0
-    pos &= w > 0.01 * wp  # below, S / S(omega_p) < exp(-1e7): zero in float64
-    x = wp / w[pos]  # omega_p^4 omega^-5 = x^5 / omega_p
-    out[pos] = 5.0 / 16.0 * hs**2 / wp * np.exp(5.0 * np.log(x) - 1.25 * x**4)
+    out = _density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "pierson-moskowitz", 1.0).reshape(w.shape)
     return out if out.ndim else float(out)
 
 
@@ -124,12 +119,8 @@ def jonswap(omega, hs: float, tp: float, gamma: float = DEFAULT_GAMMA):
     gamma = _finite("gamma", gamma, f"a finite number in [{GAMMA_RANGE[0]:g}, {GAMMA_RANGE[1]:g}]")
     if not GAMMA_RANGE[0] <= gamma <= GAMMA_RANGE[1]:
         raise ValueError(f"gamma must be in [{GAMMA_RANGE[0]:g}, {GAMMA_RANGE[1]:g}] (DNV-RP-C205), got {gamma!r}")
-    pm = np.asarray(pierson_moskowitz(omega, hs, tp))
-    wp = TWO_PI / float(tp)
-    w = np.asarray(omega, dtype=np.float64)
-    sigma = np.where(w <= wp, 0.07, 0.09)
-    r = np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
-    out = (1.0 - 0.287 * math.log(gamma)) * pm * gamma**r
+    hs, tp, w = _positive("hs", hs, "m"), _positive("tp", tp, "s"), _omega_array(omega)
+    out = _density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "jonswap", gamma).reshape(w.shape)
     return out if out.ndim else float(out)
 
 
@@ -407,31 +398,72 @@ class SeaSpectrum:
                                  band: tuple[float, float] = DEFAULT_BAND, rescale: bool = True):
         """``(kx, ky, amplitude, phase)`` arrays of the components :meth:`draw_components` makes from its draws
         (``m`` U(0, 1) frequency and direction variates and ``m`` phases): the method's arithmetic, without the
-        validation of its arguments (the native vector env's sea-state resets call it directly)."""
-        lo, hi = band
-        m = u_frequency.shape[0]
-        d_omega = (hi - lo) * self.peak_frequency / m
-        omega = lo * self.peak_frequency + (np.arange(m) + u_frequency) * d_omega
-        if self.spreading is None:
-            direction = np.full(m, self.mean_direction)
-        else:
-            direction = wrap_angle(self.mean_direction + _cos2s_inverse_cdf(u_direction, self.spreading))
-        amplitude = np.sqrt(2.0 * np.asarray(self.density(omega)) * d_omega)
-        if not np.all(amplitude > 0.0):
-            raise ValueError(f"band {band!r} (multiples of omega_p) reaches frequencies where S(omega) underflows "
-                             f"to 0 (omega = {omega[amplitude <= 0.0][0]:.4g} rad/s); use a band nearer the peak")
-        if rescale:
-            amplitude *= math.sqrt(self.m0 / (0.5 * np.sum(amplitude**2)))
-        k = omega**2 / GRAVITY
-        kx, ky = k * np.cos(direction), k * np.sin(direction)
-        steep = amplitude * np.hypot(kx, ky) / math.pi  # SpectralComponents.steepness
-        j = int(np.argmax(steep))
-        if steep[j] > BREAKING_STEEPNESS:
-            raise ValueError(
-                f"drawn component {j} is steeper than breaking: H/lambda = {steep[j]:.3g} > 1/7 "
-                f"(a={amplitude[j]:.3g} m, |k|={k[j]:.3g} rad/m) for hs={self.hs!r} m, tp={self.tp!r} s "
-                f"with m={m} components; use more components or a less steep sea")
-        return kx, ky, amplitude, phase
+        validation of its arguments (:func:`components_from_uniform_rows` for one row)."""
+        rows = components_from_uniform_rows([(self.hs, self.tp, self.mean_direction)], self.kind, self.gamma,
+                                            self.spreading, u_frequency[None], u_direction[None], phase[None], band,
+                                            rescale)
+        return tuple(array[0] for array in rows)
+
+
+def components_from_uniform_rows(seas, kind: str, gamma: float, spreading: float | None, u_frequency: np.ndarray,
+                                 u_direction: np.ndarray, phase: np.ndarray, band: tuple[float, float] = DEFAULT_BAND,
+                                 rescale: bool = True):
+    """:meth:`SeaSpectrum.components_from_uniforms` for many spectra of one kind at once: row ``i`` of the
+    ``(n, m)`` draws with ``seas[i] = (hs, tp, mean_direction)``; returns ``(kx, ky, amplitude, phase)``, each
+    ``(n, m)``.
+
+    The native vector env's sea-state resets call it for every env that restarts in a step, so its numpy
+    work is one call per operation, not one per env. Every row gets the operations of a one-row call in the
+    same order (the scalars of a row in Python floats, the arrays elementwise), so a row is the one-row
+    call's bit for bit (``tests/test_spectra.py``).
+    """
+    lo, hi = band
+    n, m = u_frequency.shape
+    wp = np.array([[TWO_PI / tp] for _, tp, _ in seas])  # SeaSpectrum.peak_frequency
+    d_omega = np.array([[(hi - lo) * w[0] / m] for w in wp])
+    omega = lo * wp + (np.arange(m) + u_frequency) * d_omega
+    if spreading is None:
+        direction = np.repeat(np.array([[d] for _, _, d in seas]), m, axis=1)
+    else:
+        direction = wrap_angle(np.array([[d] for _, _, d in seas]) + _cos2s_inverse_cdf(u_direction, spreading))
+    density = _density_rows(omega, seas, kind, gamma)
+    amplitude = np.sqrt(2.0 * density * d_omega)
+    for i in np.flatnonzero(~(amplitude > 0.0).all(axis=1)):
+        raise ValueError(f"band {band!r} (multiples of omega_p) reaches frequencies where S(omega) underflows "
+                         f"to 0 (omega = {omega[i][amplitude[i] <= 0.0][0]:.4g} rad/s); use a band nearer the peak")
+    if rescale:  # to SeaSpectrum.m0 = Hs^2 / 16 (each row's sum as np.sum of the row: a row is contiguous)
+        power = 0.5 * np.sum(amplitude**2, axis=1)
+        amplitude *= np.array([[math.sqrt(hs**2 / 16.0 / total)] for (hs, _, _), total in zip(seas, power)])
+    k = omega**2 / GRAVITY
+    kx, ky = k * np.cos(direction), k * np.sin(direction)
+    steep = amplitude * np.hypot(kx, ky) / math.pi  # SpectralComponents.steepness
+    steepest = np.argmax(steep, axis=1)
+    for i in np.flatnonzero(steep[np.arange(n), steepest] > BREAKING_STEEPNESS):
+        (hs, tp, _), j = seas[i], steepest[i]
+        raise ValueError(
+            f"drawn component {j} is steeper than breaking: H/lambda = {steep[i, j]:.3g} > 1/7 "
+            f"(a={amplitude[i, j]:.3g} m, |k|={k[i, j]:.3g} rad/m) for hs={hs!r} m, tp={tp!r} s "
+            f"with m={m} components; use more components or a less steep sea")
+    return kx, ky, amplitude, phase
+
+
+def _density_rows(omega: np.ndarray, seas, kind: str, gamma: float) -> np.ndarray:
+    """``S(omega)`` of each row of ``omega`` (n, m) for its sea ``seas[i] = (hs, tp, ...)``: the formulas of
+    :func:`pierson_moskowitz` and :func:`jonswap` (which call it for one row), without their validation."""
+    wp = np.array([[TWO_PI / tp] for _, tp, *_ in seas])
+    out = np.zeros_like(omega)
+    pos = omega > 0.0
+    pos &= omega > 0.01 * wp  # below, S / S(omega_p) < exp(-1e7): zero in float64
+    with np.errstate(all="ignore"):  # the entries outside pos are computed, then dropped
+        x = wp / omega  # omega_p^4 omega^-5 = x^5 / omega_p
+        scale = np.array([[5.0 / 16.0 * hs**2 / (TWO_PI / tp)] for hs, tp, *_ in seas])
+        pm = scale * np.exp(5.0 * np.log(x) - 1.25 * x**4)
+    out[pos] = pm[pos]
+    if kind == "pierson-moskowitz":
+        return out
+    sigma = np.where(omega <= wp, 0.07, 0.09)
+    r = np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
+    return (1.0 - 0.287 * math.log(gamma)) * out * gamma**r
 
 
 @dataclass(frozen=True, repr=False)
@@ -581,5 +613,5 @@ def sea_state(code: int) -> SeaStatePreset:
 
 __all__ = ["BREAKING_STEEPNESS", "DEFAULT_BAND", "DEFAULT_COMPONENTS", "DEFAULT_GAMMA", "DEFAULT_SPREADING",
            "GAMMA_RANGE", "KINDS", "MAX_SPREADING", "SEA_STATES", "SeaSpectrum", "SeaStatePreset",
-           "SpectralComponents", "SpectralSea", "cos2s_normalisation", "cos2s_spreading", "dnv_gamma", "jonswap",
+           "SpectralComponents", "SpectralSea", "components_from_uniform_rows", "cos2s_normalisation", "cos2s_spreading", "dnv_gamma", "jonswap",
            "pierson_moskowitz", "sea_state", "wrap_angle"]

@@ -10,10 +10,10 @@ Any scenario sampler works (``scenario_sampler=``, as for the single env): each 
 next scenario is prepared ahead from its own generator, in the order the single env would
 draw it, and the compiled step swaps it in when the episode restarts. A
 :class:`~shiplanding_env.samplers.UniformScenarioSampler` is prepared from blocks of
-uniforms (the paper sampler in compiled code); a sampler with a ``prepare`` method
-(:meth:`~shiplanding_env.samplers.SeaStateSampler.prepare`) writes the world itself and its
-Scenario is built only when asked for (``env.scenario(i)``, a touchdown's landing report, a
-disturbance's reset); any other sampler in Python, one ``sample`` call per episode.
+uniforms, every env that needs its next ones in one ``fill`` call (the paper sampler and the
+sea-state sampler in compiled code), and its Scenario is built only when asked for
+(``env.scenario(i)``, a touchdown's landing report, a disturbance's reset); any other sampler
+in Python, one ``sample`` call per episode.
 Disturbances are called per env (Python), with the same per-env generators.
 
 Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
@@ -46,7 +46,7 @@ from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
-_QUEUE_BLOCK = 64  # scenarios a compiled uniform sampler prepares per sub-env at once (one block of draws)
+_QUEUE_BLOCK = 64  # scenarios a compiled uniform sampler prepares per sub-env at once, unless it says (queue_block)
 # An ended env's reason code: its limit code (1-4), or one of these two for a contact.
 _TOUCHDOWN, _WATER = len(sim.LIMIT_REASONS) + 1, len(sim.LIMIT_REASONS) + 2
 _REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)] + ["touchdown", "water"],
@@ -115,18 +115,15 @@ class ShipLandingVectorEnv(VectorEnv):
         self._truncated = np.zeros(n, dtype=bool)
         self._autoreset = np.zeros(n, dtype=bool)
         # Each env's next episodes, prepared ahead from its own generator in the order it would draw them:
-        # a uniform sampler with its own (compiled) fill in blocks of _QUEUE_BLOCK scenarios, any other
-        # one scenario at a time; the tags of a uniform sampler's episode are its draws. The compiled
-        # restart takes the next row of the queue, so a restart costs no Python.
+        # a uniform sampler with its own (compiled) fill in blocks of _QUEUE_BLOCK scenarios (or its
+        # queue_block), any other one scenario at a time; the tags of a uniform sampler's episode are its
+        # draws. The compiled restart takes the next row of the queue, so a restart costs no Python.
         self._uniform = isinstance(self.sampler, UniformScenarioSampler)
         own_fill = self._uniform and type(self.sampler).fill is not UniformScenarioSampler.fill
-        k = _QUEUE_BLOCK if own_fill else 1
+        k = getattr(self.sampler, "queue_block", _QUEUE_BLOCK) if own_fill else 1
         tags = self.sampler.draws if self._uniform else 0
         self._queue = (np.zeros((n, k, size)), np.zeros((n, k, STATE_SIZE)), np.zeros((n, k, tags)),
                        np.full(n, k, dtype=np.int64), np.zeros((n, tags)))
-        # A sampler with prepare() (SeaStateSampler) writes each next world and state itself and returns what
-        # builds the Scenario on demand (scenario()), so a reset builds no Python objects.
-        self._prepared = not self._uniform and callable(getattr(self.sampler, "prepare", None))
         self._scenarios: list = [None] * n  # running episodes' scenarios (samplers that are not uniform)
         self._next_scenarios: list = [None] * n
         parallel = n >= PARALLEL_THRESHOLD
@@ -141,8 +138,6 @@ class ShipLandingVectorEnv(VectorEnv):
         """The Scenario sub-env ``index`` is running (built on demand for a uniform or a preparing sampler)."""
         if self._uniform:
             return self.sampler.from_uniforms(self._queue[4][index].tolist())
-        if self._prepared:
-            return self._scenarios[index].scenario()
         return self._scenarios[index]
 
     def _refill(self, indices: np.ndarray) -> None:
@@ -150,14 +145,14 @@ class ShipLandingVectorEnv(VectorEnv):
         queue_worlds, queue_states, queue_tags, cursors, _ = self._queue
         gear = self.config.quadrotor.gear_height
         rows = np.arange(queue_tags.shape[1])
-        for i in indices:
-            if self._uniform:  # rng.random(out=(K, draws)) is the stream of K calls of rng.random(draws)
+        if self._uniform:  # rng.random(out=(K, draws)) is the stream of K calls of rng.random(draws)
+            for i in indices:
                 self._rngs[i].random(out=queue_tags[i])
-                self.sampler.fill(queue_tags[i], queue_worlds[i], queue_states[i], gear, rows)
-            elif self._prepared:  # the sampler writes the world itself; the Scenario comes when asked
-                self._next_scenarios[i] = self.sampler.prepare(self._rngs[i], gear, queue_worlds[i, 0],
-                                                               queue_states[i, 0])
-            else:
+            k = len(rows)  # one fill for every row of these envs' queues, seen as (N K, ...) arrays
+            self.sampler.fill(queue_tags.reshape(-1, queue_tags.shape[2]), queue_worlds.reshape(-1, queue_worlds.shape[2]),
+                              queue_states.reshape(-1, STATE_SIZE), gear, (indices[:, None] * k + rows).ravel())
+        for i in indices:
+            if not self._uniform:
                 scenario = self.sampler.sample(self._rngs[i])
                 if len(scenario.sea.components()) > self.sampler.max_components:
                     raise ValueError(f"sampler {self.sampler!r} drew a sea of {len(scenario.sea.components())} "

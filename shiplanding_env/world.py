@@ -405,27 +405,38 @@ def time_to_next_peak(world, t):
 
 def pad_heights_on_grid(world, start, step, count, out):
     """Pad-centre heights at the times ``start + k step``, ``k < count``, into ``out``: as :func:`deck_height`,
-    each component's phasor at the vessel turned by its step from one to the next (no trigonometry per
-    component and time)."""
+    each component's phasor at the vessel turned by its step from one time to the next (no trigonometry per
+    component and time).
+
+    Component by component, each adding its terms at every time (so a time's sums still run over the
+    components in order, the numbers of a loop over times outside): the loop over times then has no chain
+    through its sums, only the phasor's turn.
+    """
     m = int(world[W_COMPONENTS])
     linear = int(world[W_DECK_KIND]) == DECK_LINEAR_RESPONSE
     offset = world[W_DECK_OFFSET]
-    phasors, turns = np.empty(2 * m), np.empty(2 * m)
-    _start_phasors(world, start, step, phasors, turns)
-    for k in range(count):
-        h = r = p = 0.0
-        for j in range(m):
-            base = HEADER_SIZE + COMPONENT_SIZE * j
-            a = world[base + C_AMPLITUDE]
-            ac, as_ = a * phasors[2 * j], a * phasors[2 * j + 1]
+    h, r, p = np.zeros(count), np.zeros(count), np.zeros(count)
+    vx, vy = vessel_position(world, start)
+    for j in range(m):
+        base = HEADER_SIZE + COMPONENT_SIZE * j
+        theta = component_phase(world, j, vx, vy, start)
+        turn = world[base + C_RATE] * step
+        c, s, turn_c, turn_s = math.cos(theta), math.sin(theta), math.cos(turn), math.sin(turn)
+        a = world[base + C_AMPLITUDE]
+        heave_re, heave_im = world[base + C_HEAVE_RE], world[base + C_HEAVE_IM]
+        roll_re, roll_im = world[base + C_ROLL_RE], world[base + C_ROLL_IM]
+        pitch_re, pitch_im = world[base + C_PITCH_RE], world[base + C_PITCH_IM]
+        for k in range(count):
+            ac, as_ = a * c, a * s
             if linear:
-                h += world[base + C_HEAVE_RE] * ac - world[base + C_HEAVE_IM] * as_
-                r += world[base + C_ROLL_RE] * ac - world[base + C_ROLL_IM] * as_
-                p += world[base + C_PITCH_RE] * ac - world[base + C_PITCH_IM] * as_
+                h[k] += heave_re * ac - heave_im * as_
+                r[k] += roll_re * ac - roll_im * as_
+                p[k] += pitch_re * ac - pitch_im * as_
             else:
-                h += ac
-        _turn_phasors(phasors, turns)
-        out[k] = h + offset * math.cos(r) * math.cos(p) if linear else offset + h
+                h[k] += ac
+            c, s = c * turn_c - s * turn_s, s * turn_c + c * turn_s
+    for k in range(count):
+        out[k] = h[k] + offset * math.cos(r[k]) * math.cos(p[k]) if linear else offset + h[k]
 
 
 def highest_pad(world, duration, step):

@@ -165,39 +165,66 @@ def test_the_evaluator_refuses_a_controller_that_cannot_run_the_suite(tmp_path, 
 
 
 @pytest.mark.parametrize("deck", ["rao", "wave_slope"])
-def test_prepare_writes_the_world_of_the_scenario_sample_draws(deck):
-    """The vector env's resets (``SeaStateSampler.prepare``) give, bit for bit, the world array and initial state
-    of the Scenario ``sample`` draws from the same generator state, and leave the generator where ``sample``
-    does; the token builds that very Scenario. The compiled packing equals the Python reference
-    (``pack_world`` of the Scenario's parts) to 1e-12, and the crest the numpy search over the same grid."""
+def test_a_batch_fill_writes_the_worlds_of_the_scenarios_sample_draws(deck):
+    """The vector env's resets (``SeaStateSampler.fill`` of many rows at once) give, bit for bit, the world array
+    and initial state of the Scenario ``sample`` draws from the same generator state, and ``sample`` takes
+    exactly ``draws`` uniforms. The compiled packing equals the Python reference (``pack_world`` of the
+    Scenario's parts) to 1e-12, and the crest is at least the deck's highest on the crest grid."""
     from shiplanding_env.scenario import CREST_HORIZON
     from shiplanding_env.sea import pack_world
     from shiplanding_env.world import W_CREST, W_EPISODE_CREST, W_GEAR_HEIGHT, world_size
 
     sampler = SeaStateSampler(codes=(2, 3, 4), deck=deck)
-    by_sample, by_prepare = np.random.default_rng(17), np.random.default_rng(17)
-    world, state = np.full(world_size(32), np.nan), np.full(12, np.nan)
-    for _ in range(60):
+    by_sample, by_fill = np.random.default_rng(17), np.random.default_rng(17)
+    uniforms = by_fill.random((40, sampler.draws))
+    worlds, states = np.full((43, world_size(32)), np.nan), np.full((43, 12), np.nan)
+    rows = np.arange(40)[::-1] + 3  # rows of bigger arrays, in any order, as the vector env's queue
+    sampler.fill(np.concatenate([np.zeros((3, sampler.draws)), uniforms[::-1]]), worlds, states, 0.07, rows)
+    assert np.isnan(worlds[:3]).all() and np.isnan(states[:3]).all()
+    for i in range(40):
         scenario = sampler.sample(by_sample)
-        token = sampler.prepare(by_prepare, 0.07, world, state)
-        np.testing.assert_array_equal(world, scenario.world_array(0.07))
-        np.testing.assert_array_equal(state, scenario.initial_state())
-        assert token.scenario() == scenario
-        assert by_sample.bit_generator.state == by_prepare.bit_generator.state
+        np.testing.assert_array_equal(worlds[42 - i], scenario.world_array(0.07))
+        np.testing.assert_array_equal(states[42 - i], scenario.initial_state())
+        assert sampler.from_uniforms(uniforms[i]) == scenario
         reference = pack_world(scenario.sea, scenario.vessel, scenario.deck_model, 0.07)
-        reference[W_EPISODE_CREST] = world[W_EPISODE_CREST]
-        np.testing.assert_allclose(world, reference, rtol=0.0, atol=1e-12)
+        reference[W_EPISODE_CREST] = worlds[42 - i, W_EPISODE_CREST]
+        np.testing.assert_allclose(worlds[42 - i], reference, rtol=0.0, atol=1e-12)
         times = np.arange(0.0, CREST_HORIZON + 0.05, 0.05)
         assert scenario.crest >= scenario.deck.heights(times).max() - 1e-12
-        assert world[W_GEAR_HEIGHT] == 0.07 and world[W_CREST] > 0.0
+        assert worlds[42 - i, W_GEAR_HEIGHT] == 0.07 and worlds[42 - i, W_CREST] > 0.0
+    assert by_sample.bit_generator.state == by_fill.bit_generator.state
 
 
-def test_the_vector_env_builds_a_prepared_scenario_when_asked():
+def test_the_sea_state_draws_are_the_generator_calls_they_replace():
+    """``SeaStateSampler`` maps ``rng.random(draws)`` to a scenario with the arithmetic of the generator calls it
+    was first written with (``rng.uniform(low, high)`` is ``low + (high - low) * rng.random()``), so its scenarios
+    are those of that code: the code, Hs, Tp, mean direction, vessel and start of seed 5, from the calls."""
+    from shiplanding_env.spectra import sea_state
+
+    rng = np.random.default_rng(5)
+    sampler = SeaStateSampler()
+    scenario = sampler.sample(np.random.default_rng(5))
+    code = sampler.codes[min(int(rng.random() * 3), 2)]
+    spectrum = sea_state(code).sample_spectrum(rng, mean_direction=float(rng.uniform(0.0, 2 * math.pi)))
+    assert scenario.sea.spectrum == spectrum
+    rng.random(32), rng.random(32)
+    np.testing.assert_array_equal(scenario.sea.arrays.phase, rng.uniform(0.0, 2 * math.pi, 32))
+    speed, heading = rng.uniform(0.0, 1.0), rng.uniform(0.0, 2 * math.pi)
+    assert scenario.vessel.velocity == (speed * math.cos(heading), speed * math.sin(heading))
+    distance, bearing, altitude = rng.uniform(2.0, 4.0), rng.uniform(0.0, 2 * math.pi), rng.uniform(2.0, 3.0)
+    roll, pitch = rng.uniform(-0.05, 0.05, size=2)
+    yaw = rng.uniform(-math.pi / 6, math.pi / 6)
+    assert scenario.start.position[:2] == (distance * math.cos(bearing), distance * math.sin(bearing))
+    assert scenario.start.position[2] == scenario.reference_altitude + 0.5 + (altitude - 2.0)
+    assert scenario.start.attitude == (roll, pitch, yaw)
+
+
+def test_the_vector_env_builds_a_scenario_only_when_asked():
     """A sea-state vector env builds no Scenario at reset; ``scenario(i)`` is the one the single env with seed
     ``seed + i`` draws, also after an autoreset."""
     native = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point")
     native.reset(seed=40)
-    assert all(s.__class__.__name__ == "PreparedScenario" and s._scenario is None for s in native._scenarios)
+    assert native._scenarios == [None, None]
     single = gym.make(ID)
     single.reset(seed=41)
     assert native.scenario(1) == single.unwrapped.scenario

@@ -20,6 +20,7 @@ from shiplanding_env.spectra import (
     SpectralComponents,
     SpectralSea,
     cos2s_normalisation,
+    components_from_uniform_rows,
     cos2s_spreading,
     dnv_gamma,
     jonswap,
@@ -190,6 +191,30 @@ def test_same_seed_same_sea_other_seed_other_sea():
     assert SpectralSea.draw(spectrum, 64, 7) == a  # a seed is a fresh default_rng(seed)
     other = SpectralSea.draw(spectrum, 64, np.random.default_rng(8))
     assert other != a and not np.any(other.arrays.phase == a.arrays.phase)
+
+
+@pytest.mark.parametrize("kind, spreading", [("jonswap", 10.0), ("pierson-moskowitz", 25.0), ("jonswap", None)])
+def test_many_seas_at_once_are_each_sea_drawn_alone(kind, spreading):
+    """The native vector env draws the seas of all the envs that restart in a step in one call; each row is the
+    sea ``draw_components`` makes from the same draws alone, bit for bit (so the vector env's seas are the single
+    env's), whatever the other rows."""
+    rng = np.random.default_rng(3)
+    m, n = 32, 25
+    spectra = [SeaSpectrum(rng.uniform(0.5, 2.5), rng.uniform(6.0, 15.0), kind=kind,
+                           mean_direction=rng.uniform(-4.0, 4.0), spreading=spreading) for _ in range(n)]
+    u_frequency, u_direction = rng.random((n, m)), rng.random((n, m))
+    phase = rng.uniform(0.0, 2 * math.pi, (n, m))
+    gamma = spectra[0].gamma
+    rows = components_from_uniform_rows([(s.hs, s.tp, s.mean_direction) for s in spectra], kind, gamma, spreading,
+                                        u_frequency, u_direction, phase)
+    for i, spectrum in enumerate(spectra):
+        alone = spectrum.components_from_uniforms(u_frequency[i].copy(), u_direction[i].copy(), phase[i].copy())
+        for batched, single in zip(rows, alone):
+            np.testing.assert_array_equal(batched[i], single)
+    one = spectra[0].draw_components(m, np.random.default_rng(9))
+    again = np.random.default_rng(9)
+    u = again.random(m), again.random(m), again.uniform(0.0, 2 * math.pi, m)
+    np.testing.assert_array_equal(one.kx, spectra[0].components_from_uniforms(*u)[0])
 
 
 def test_breaking_check_per_component():
