@@ -41,14 +41,19 @@ def main() -> None:
     for size, r in v.items():
         rows.append((f"native vector env, N = {size}", f"{r['native_steps_per_s']:,.0f} steps/s",
                      f"SyncVectorEnv {r['sync_steps_per_s']:,.0f} steps/s", r["speedup"]))
+    paper, paper_torques = sea["paper_vector_steps_per_s"], sea["paper_vector_torques_steps_per_s"]
     for m in ("16", "32", "64"):
         r = sea[m]
         rows.append((f"SeaState-Attitude single env step(), M = {m} (hovering)", f"{r['step_per_s']:,.0f} steps/s",
                      f"reset() {r['reset_per_s']:,.0f} /s", None))
-        rows.append((f"SeaState-Attitude native vector env, N = 1024, M = {m}",
-                     f"{r['vector_steps_per_s']:,.0f} steps/s", "one episode, autoresets included", None))
+        rows.append((f"SeaState-Attitude native vector env, N = 1024, M = {m} (one episode, resets included)",
+                     f"{r['vector_steps_per_s']:,.0f} steps/s",
+                     f"paper world, hovering (ShipLanding-Attitude-v0) {paper:,.0f} steps/s",
+                     r["vector_steps_per_s"] / paper))
         rows.append((f"SeaState (torques) native vector env, N = 1024, M = {m}",
-                     f"{r['vector_torques_steps_per_s']:,.0f} steps/s", "one episode, autoresets included", None))
+                     f"{r['vector_torques_steps_per_s']:,.0f} steps/s",
+                     f"paper world, hovering (ShipLanding-v0) {paper_torques:,.0f} steps/s",
+                     r["vector_torques_steps_per_s"] / paper_torques))
     rows.append(("SeaState step time per wave component (fit over M)", f"{sea['per_component_us']:.3f} us",
                  f"fixed {sea['fixed_us']:.2f} us", None))
     rti, ipopt = n["rti"], n["ipopt"]
@@ -68,7 +73,8 @@ def main() -> None:
     print(f"shiplanding benchmarks, {started}, {results['machine']}")
     print("| figure | value | in-run baseline | ratio |\n|---|---|---|---|")
     for name, value, baseline, ratio in rows:
-        print(f"| {name} | {value} | {baseline} | {'' if ratio is None else f'{ratio:.1f} x'} |")
+        shown = "" if ratio is None else f"{ratio:.1f} x" if ratio >= 1 else f"{ratio:.2f} x"
+        print(f"| {name} | {value} | {baseline} | {shown} |")
     print(f"written to {RESULTS}")
 
 

@@ -9,7 +9,12 @@ its own interpreter under ``valgrind --tool=callgrind --instr-atstart=no``; coun
 switched on (``callgrind_control``) only around the measured loop, after imports, numba's
 cache load and a warm-up. Measured: the single env's step/reset loop with random actions
 (2,000 steps), and the native vector env at each size (with one numba thread, so that
-threads waiting for work add nothing). Needs valgrind (Debian package ``valgrind``).
+threads waiting for work add nothing). With ``--sea-state``: the sea-state world hovering
+(``ShipLanding-SeaState-Attitude-v0``, 32 components): the single env's ``reset()`` (20 of them) and
+its ``step()`` (3,000 steps, resets apart), and the native vector env over one episode (301 steps,
+every env's autoreset inside). Needs valgrind (Debian package ``valgrind``).
+
+    python -m bench.instructions /path/to/other/checkout --sea-state [--sizes 64]
 """
 
 from __future__ import annotations
@@ -56,6 +61,49 @@ loop(steps)
 wait("done")
 print(steps * max(size, 1))
 """
+_SEA_STATE_PROBE = """
+import os, sys, time, numpy as np, gymnasium as gym, shiplanding_env
+flag, size = sys.argv[1], int(sys.argv[2])
+ID = "ShipLanding-SeaState-Attitude-v0"
+if size == 0:  # reset() calls
+    env = gym.make(ID); env.reset(seed=0)
+    def loop(k):
+        for _ in range(k):
+            env.reset()
+    steps = 20
+elif size == -1:  # hovering step() calls; a reset when an episode ends, with counting paused around it
+    env = gym.make(ID); env.reset(seed=0)
+    def loop(k):
+        for _ in range(k):
+            _, _, te, tr, _ = env.step(np.zeros(4))
+            if te or tr:
+                pause(); env.reset(); resume()
+    steps = 3000
+else:
+    env = gym.make_vec(ID, num_envs=size, vectorization_mode="vector_entry_point"); env.reset(seed=0)
+    hover = np.zeros((size, 4))
+    def loop(k):
+        for _ in range(k):
+            env.step(hover)
+    steps = 301
+def pause():
+    if counting: wait("pause")
+def resume():
+    if counting: wait("resume")
+counting = False
+loop(3)
+def wait(name):
+    open(flag + "." + name, "w").close()
+    while not os.path.exists(flag + ".continue"):
+        time.sleep(0.1)
+    os.remove(flag + ".continue")
+wait("ready")
+counting = True
+loop(steps)
+counting = False
+wait("done")
+print(steps * max(size, 1))
+"""
 
 
 def _wait_for(path: Path, process: subprocess.Popen) -> None:
@@ -66,21 +114,36 @@ def _wait_for(path: Path, process: subprocess.Popen) -> None:
     path.unlink()
 
 
-def count(tree: Path, size: int) -> float:
-    """Instructions per env step (size 0: the single env loop with resets)."""
+def count(tree: Path, size: int, sea_state: bool = False) -> float:
+    """Instructions per env step (size 0: the single env loop with resets; with ``sea_state``, size 0 counts per
+    ``reset()`` and size -1 per ``step()``)."""
     with tempfile.TemporaryDirectory() as tmp:
         flag, out = Path(tmp) / "flag", Path(tmp) / "callgrind.out"
         env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_NUM_THREADS="1")
         probe = subprocess.Popen(
             ["valgrind", "--tool=callgrind", "--instr-atstart=no", f"--callgrind-out-file={out}",
              f"--log-file={Path(tmp) / 'valgrind.log'}",
-             sys.executable, "-c", _PROBE, str(flag), str(size)],
+             sys.executable, "-c", _SEA_STATE_PROBE if sea_state else _PROBE, str(flag), str(size)],
             cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         control = ["callgrind_control"]
         _wait_for(flag.with_suffix(".ready"), probe)
         subprocess.run(control + ["-i", "on", str(probe.pid)], check=True, capture_output=True)
         flag.with_suffix(".continue").touch()
-        _wait_for(flag.with_suffix(".done"), probe)
+        while True:  # the probe may pause counting (around a reset it does not measure) and resume it
+            done, paused = flag.with_suffix(".done"), flag.with_suffix(".pause")
+            while not (done.exists() or paused.exists()):
+                if probe.poll() is not None:
+                    raise RuntimeError(f"the probe exited early: {probe.stdout.read()}")
+                time.sleep(0.05)
+            if done.exists():
+                done.unlink()
+                break
+            paused.unlink()
+            subprocess.run(control + ["-i", "off", str(probe.pid)], check=True, capture_output=True)
+            flag.with_suffix(".continue").touch()
+            _wait_for(flag.with_suffix(".resume"), probe)
+            subprocess.run(control + ["-i", "on", str(probe.pid)], check=True, capture_output=True)
+            flag.with_suffix(".continue").touch()
         subprocess.run(control + ["-i", "off", str(probe.pid)], check=True, capture_output=True)
         subprocess.run(control + ["-d", str(probe.pid)], check=True, capture_output=True)
         flag.with_suffix(".continue").touch()
@@ -94,8 +157,11 @@ def count(tree: Path, size: int) -> float:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("other", type=Path, help="the other checkout (e.g. a git worktree of an older commit)")
-    parser.add_argument("--sizes", default="1,64,1024", help="vector env sizes (default: %(default)s)")
+    parser.add_argument("--sizes", default=None, help="vector env sizes (default: 1,64,1024; 64 with --sea-state)")
+    parser.add_argument("--sea-state", action="store_true",
+                        help="the sea-state world hovering: reset(), step() and the vector env over one episode")
     args = parser.parse_args(argv)
+    args.sizes = args.sizes or ("64" if args.sea_state else "1,64,1024")
     if shutil.which("valgrind") is None or shutil.which("callgrind_control") is None:
         parser.error("needs valgrind and callgrind_control on PATH (Debian: apt-get install valgrind)")
     if not (args.other / "shiplanding_env" / "__init__.py").is_file():
@@ -107,9 +173,10 @@ def main(argv=None) -> None:
     if any(s <= 0 for s in sizes):
         parser.error(f"--sizes must be positive, got {args.sizes!r}")
     print(f"{'figure':<30}{'this [instr/step]':>19}{'other':>12}{'this / other':>14}")
-    for size in [0, *sizes]:
-        mine, theirs = count(HERE, size), count(args.other.resolve(), size)
-        label = "single env step + resets" if size == 0 else f"native vector env, N = {size}"
+    singles = [(0, "single env reset()"), (-1, "single env step()")] if args.sea_state else \
+        [(0, "single env step + resets")]
+    for size, label in [*singles, *((n, f"native vector env, N = {n}") for n in sizes)]:
+        mine, theirs = count(HERE, size, args.sea_state), count(args.other.resolve(), size, args.sea_state)
         print(f"{label:<30}{mine:>19,.0f}{theirs:>12,.0f}{mine / theirs:>14.3f}")
 
 

@@ -6,9 +6,10 @@ makes the world array and initial state from the drawn components with no Python
 component: :func:`rao_response` is :meth:`RaoTable.world_response <shiplanding_env.rao.RaoTable.world_response>`
 for one component at a time, the packing is :func:`shiplanding_env.sea.pack_world`'s, both with the same
 operations in the same order, and the crest is :func:`shiplanding_env.world.highest_pad`.
-:class:`~shiplanding_env.samplers.SeaStateSampler` uses it in ``sample`` and ``prepare`` alike, so the
-single env, the vector env and the Scenario share one world bit for bit; it equals ``pack_world``'s to
-1e-12 (``tests/test_sea_state_env.py``).
+:class:`~shiplanding_env.samplers.SeaStateSampler` uses it (through :func:`fill_rows`, many scenarios at
+once, in parallel) for one scenario in ``sample`` and for every env that restarts in the vector env's
+``fill`` alike, so the single env, the vector env and the Scenario share one world bit for bit; it equals
+``pack_world``'s to 1e-12 (``tests/test_sea_state_env.py``).
 """
 
 from __future__ import annotations

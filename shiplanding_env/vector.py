@@ -124,7 +124,9 @@ class ShipLandingVectorEnv(VectorEnv):
         tags = self.sampler.draws if self._uniform else 0
         self._queue = (np.zeros((n, k, size)), np.zeros((n, k, STATE_SIZE)), np.zeros((n, k, tags)),
                        np.full(n, k, dtype=np.int64), np.zeros((n, tags)))
-        self._scenarios: list = [None] * n  # running episodes' scenarios (samplers that are not uniform)
+        # The running episodes' scenarios: a uniform sampler's built from its tags when first asked for (None
+        # until then), any other's as it was sampled.
+        self._scenarios = np.full(n, None, dtype=object)
         self._next_scenarios: list = [None] * n
         parallel = n >= PARALLEL_THRESHOLD
         self._step_kernel = sim.batch_step if parallel else sim.batch_step_serial
@@ -135,9 +137,9 @@ class ShipLandingVectorEnv(VectorEnv):
 
     # --- episodes ------------------------------------------------------------------------------
     def scenario(self, index: int) -> Scenario:
-        """The Scenario sub-env ``index`` is running (built on demand for a uniform or a preparing sampler)."""
-        if self._uniform:
-            return self.sampler.from_uniforms(self._queue[4][index].tolist())
+        """The Scenario sub-env ``index`` is running (for a uniform sampler built on the first call, from its draws)."""
+        if self._uniform and self._scenarios[index] is None:
+            self._scenarios[index] = self.sampler.from_uniforms(self._queue[4][index].tolist())
         return self._scenarios[index]
 
     def _refill(self, indices: np.ndarray) -> None:
@@ -167,7 +169,9 @@ class ShipLandingVectorEnv(VectorEnv):
 
     def _started(self, indices: np.ndarray) -> None:
         """Bookkeeping after the envs of ``indices`` started their next episodes; refill used-up queues."""
-        if not self._uniform:
+        if self._uniform:
+            self._scenarios[indices] = None
+        else:
             for i in indices:
                 self._scenarios[i] = self._next_scenarios[i]
         if self.disturbance is not None:

@@ -224,7 +224,7 @@ def test_the_vector_env_builds_a_scenario_only_when_asked():
     ``seed + i`` draws, also after an autoreset."""
     native = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point")
     native.reset(seed=40)
-    assert native._scenarios == [None, None]
+    assert list(native._scenarios) == [None, None]
     single = gym.make(ID)
     single.reset(seed=41)
     assert native.scenario(1) == single.unwrapped.scenario
