@@ -30,9 +30,16 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
-_PROBE = """
+_HANDSHAKE = """
 import os, sys, time, numpy as np, gymnasium as gym, shiplanding_env
 flag, size = sys.argv[1], int(sys.argv[2])
+def wait(name):  # tell the counting process ``name`` and wait until it says go on
+    open(flag + "." + name, "w").close()
+    while not os.path.exists(flag + ".continue"):
+        time.sleep(0.1)
+    os.remove(flag + ".continue")
+"""
+_PROBE = _HANDSHAKE + """
 if size == 0:
     env = gym.make("ShipLanding-v0"); env.reset(seed=0); env.action_space.seed(0)
     acts = np.array([env.action_space.sample() for _ in range(4096)], dtype=np.float64)
@@ -51,19 +58,12 @@ else:
             env.step(acts[i & 15])
     steps = max(20, 20000 // size)
 loop(50)
-def wait(name):
-    open(flag + "." + name, "w").close()
-    while not os.path.exists(flag + ".continue"):
-        time.sleep(0.1)
-    os.remove(flag + ".continue")
 wait("ready")
 loop(steps)
 wait("done")
 print(steps * max(size, 1))
 """
-_SEA_STATE_PROBE = """
-import os, sys, time, numpy as np, gymnasium as gym, shiplanding_env
-flag, size = sys.argv[1], int(sys.argv[2])
+_SEA_STATE_PROBE = _HANDSHAKE + """
 ID = "ShipLanding-SeaState-Attitude-v0"
 if size == 0:  # reset() calls
     env = gym.make(ID); env.reset(seed=0)
@@ -92,11 +92,6 @@ def resume():
     if counting: wait("resume")
 counting = False
 loop(3)
-def wait(name):
-    open(flag + "." + name, "w").close()
-    while not os.path.exists(flag + ".continue"):
-        time.sleep(0.1)
-    os.remove(flag + ".continue")
 wait("ready")
 counting = True
 loop(steps)
