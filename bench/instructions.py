@@ -4,7 +4,8 @@
 
 Wall-clock figures on this shared machine drift by 10-30 % within minutes, so they cannot
 show whether a change costs 5 %. Instruction counts can: callgrind counts them, and the
-count is the same from run to run for the same code and inputs. Each measurement runs in
+count hardly moves from run to run for the same code and inputs (the sea-state ``reset()``
+count, over only 20 resets, by a few per cent between interpreters). Each measurement runs in
 its own interpreter under ``valgrind --tool=callgrind --instr-atstart=no``; counting is
 switched on (``callgrind_control``) only around the measured loop, after imports, numba's
 cache load and a warm-up. Measured: the single env's step/reset loop with random actions
