@@ -23,8 +23,8 @@ __all__ = [
     "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
     "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
     "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
-    "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs", "id_world",
-    "sensor_world",
+    "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs",
+    "id_world", "sensor_world",
 ]
 __version__ = "0.1.0"
 

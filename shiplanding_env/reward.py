@@ -67,7 +67,7 @@ class RewardWeights:
                 raise ValueError(f"RewardWeights.{f.name} must be a finite number >= 0, got {value!r}")
 
     @classmethod
-    def from_dict(cls, weights: dict) -> "RewardWeights":
+    def from_dict(cls, weights: dict) -> RewardWeights:
         """Weights from a mapping of field names (a JSON training config); unknown names are refused by name."""
         known = [f.name for f in fields(cls)]
         unknown = sorted(set(weights) - set(known))

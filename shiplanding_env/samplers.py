@@ -245,7 +245,7 @@ class SeaStateSampler(UniformScenarioSampler):
     vector env and the Scenario share one world bit for bit.
     """
 
-    queue_block = 1  # the vector env prepares one scenario ahead per env (a world is M floats * 12)
+    queue_block = 1  # the vector env prepares one scenario ahead per env (a world is 24 + 12 M floats)
 
     def __init__(self, codes=(2, 3, 4), components: int = SEA_STATE_COMPONENTS, deck: str = "rao") -> None:
         from shiplanding_env.spectra import SEA_STATES
@@ -307,8 +307,14 @@ class SeaStateSampler(UniformScenarioSampler):
         """The scenarios of the rows of ``u`` (n, draws): ``([(code, hs, tp, drawn mean direction, vessel,
         start)] per row, (kx, ky, amplitude, phase) (n, m) each)``, with the arithmetic of the generator calls
         and objects they replace (``SeaStatePreset.sample_spectrum``, ``SeaSpectrum``, :func:`_hover_start`)."""
-        from shiplanding_env.spectra import DEFAULT_GAMMA, DEFAULT_SPREADING, SEA_STATES, TWO_PI, \
-            components_from_uniform_rows, wrap_angle
+        from shiplanding_env.spectra import (
+            DEFAULT_GAMMA,
+            DEFAULT_SPREADING,
+            SEA_STATES,
+            TWO_PI,
+            components_from_uniform_rows,
+            wrap_angle,
+        )
 
         m, count = self.components, len(self.codes)
         rows, seas = [], []
@@ -319,7 +325,8 @@ class SeaStateSampler(UniformScenarioSampler):
             preset = SEA_STATES[code]
             hs = float(preset.hs_range[0] + u[r, 2] * (preset.hs_range[1] - preset.hs_range[0]))
             tp = float(preset.tp_range[0] + u[r, 3] * (preset.tp_range[1] - preset.tp_range[0]))
-            speed, heading = float(0.0 + (1.0 - 0.0) * u[r, 5 + 3 * m]), float(0.0 + (2 * math.pi - 0.0) * u[r, 6 + 3 * m])
+            speed = float(0.0 + (1.0 - 0.0) * u[r, 5 + 3 * m])
+            heading = float(0.0 + (2 * math.pi - 0.0) * u[r, 6 + 3 * m])
             vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
                             deck_offset=DECK_HEIGHT)
             rows.append((code, hs, tp, float(drawn[r]), vessel, _hover_start_from(u[r, 7 + 3 * m:])))

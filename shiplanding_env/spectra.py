@@ -613,5 +613,5 @@ def sea_state(code: int) -> SeaStatePreset:
 
 __all__ = ["BREAKING_STEEPNESS", "DEFAULT_BAND", "DEFAULT_COMPONENTS", "DEFAULT_GAMMA", "DEFAULT_SPREADING",
            "GAMMA_RANGE", "KINDS", "MAX_SPREADING", "SEA_STATES", "SeaSpectrum", "SeaStatePreset",
-           "SpectralComponents", "SpectralSea", "components_from_uniform_rows", "cos2s_normalisation", "cos2s_spreading", "dnv_gamma", "jonswap",
-           "pierson_moskowitz", "sea_state", "wrap_angle"]
+           "SpectralComponents", "SpectralSea", "components_from_uniform_rows", "cos2s_normalisation",
+           "cos2s_spreading", "dnv_gamma", "jonswap", "pierson_moskowitz", "sea_state", "wrap_angle"]

@@ -151,8 +151,9 @@ class ShipLandingVectorEnv(VectorEnv):
             for i in indices:
                 self._rngs[i].random(out=queue_tags[i])
             k = len(rows)  # one fill for every row of these envs' queues, seen as (N K, ...) arrays
-            self.sampler.fill(queue_tags.reshape(-1, queue_tags.shape[2]), queue_worlds.reshape(-1, queue_worlds.shape[2]),
-                              queue_states.reshape(-1, STATE_SIZE), gear, (indices[:, None] * k + rows).ravel())
+            self.sampler.fill(queue_tags.reshape(-1, queue_tags.shape[2]),
+                              queue_worlds.reshape(-1, queue_worlds.shape[2]), queue_states.reshape(-1, STATE_SIZE),
+                              gear, (indices[:, None] * k + rows).ravel())
         for i in indices:
             if not self._uniform:
                 scenario = self.sampler.sample(self._rngs[i])

@@ -13,7 +13,6 @@ from shiplanding import controllers
 from shiplanding.controllers.ppo import PPOController, load_agent
 from shiplanding.controllers.rollout import run_episode
 from shiplanding.train.config import DEFAULT_CONFIG, load_config
-from shiplanding_env import Scenario
 from shiplanding_env.observation import SENSORS
 
 SENSOR_ID = "ShipLanding-SeaState-Sensors-Attitude-v0"
