@@ -428,17 +428,21 @@ def components_from_uniform_rows(seas, kind: str, gamma: float, spreading: float
         direction = wrap_angle(np.array([[d] for _, _, d in seas]) + _cos2s_inverse_cdf(u_direction, spreading))
     density = _density_rows(omega, seas, kind, gamma)
     amplitude = np.sqrt(2.0 * density * d_omega)
-    for i in np.flatnonzero(~(amplitude > 0.0).all(axis=1)):
+    underflows = np.flatnonzero(~(amplitude > 0.0).all(axis=1))
+    if len(underflows):
+        i = underflows[0]
         raise ValueError(f"band {band!r} (multiples of omega_p) reaches frequencies where S(omega) underflows "
                          f"to 0 (omega = {omega[i][amplitude[i] <= 0.0][0]:.4g} rad/s); use a band nearer the peak")
-    if rescale:  # to SeaSpectrum.m0 = Hs^2 / 16 (each row's sum as np.sum of the row: a row is contiguous)
+    if rescale:  # to SeaSpectrum.m0 = Hs^2 / 16; the sum over axis 1 is np.sum of each (contiguous) row alone
         power = 0.5 * np.sum(amplitude**2, axis=1)
         amplitude *= np.array([[math.sqrt(hs**2 / 16.0 / total)] for (hs, _, _), total in zip(seas, power)])
     k = omega**2 / GRAVITY
     kx, ky = k * np.cos(direction), k * np.sin(direction)
     steep = amplitude * np.hypot(kx, ky) / math.pi  # SpectralComponents.steepness
     steepest = np.argmax(steep, axis=1)
-    for i in np.flatnonzero(steep[np.arange(n), steepest] > BREAKING_STEEPNESS):
+    breaking = np.flatnonzero(steep[np.arange(n), steepest] > BREAKING_STEEPNESS)
+    if len(breaking):
+        i = breaking[0]
         (hs, tp, _), j = seas[i], steepest[i]
         raise ValueError(
             f"drawn component {j} is steeper than breaking: H/lambda = {steep[i, j]:.3g} > 1/7 "
