@@ -290,17 +290,16 @@ class SeaStateSampler(UniformScenarioSampler):
                         start=StartState(position=(x, y, reference + 0.5 + lift), attitude=start["quad_attitude"]))
 
     def fill(self, uniforms, worlds, states, gear_height, indices) -> None:
-        from shiplanding_env import sea_state_reset as fast
+        from shiplanding_env.simulator import WORLD
 
         indices = np.asarray(indices, dtype=np.int64)
         if not len(indices):
             return
         crests = self._fill_rows(self._parts(uniforms[indices]), float(gear_height), worlds, states, indices)
-        rows = worlds[indices]
-        period = rows[:, W_PERIOD]
+        period = worlds[indices, W_PERIOD]
         fine = np.isfinite(period) & (period <= 60.0) & (crests + 1.0 <= 15.0)
         for row, i in enumerate(indices):  # a draw the Scenario would refuse is refused with its message
-            if not (fine[row] and fast.compiled()[2](worlds[i]) <= 20.0):
+            if not (fine[row] and WORLD["peak_heave_rate"](worlds[i]) <= 20.0):
                 self.from_uniforms(uniforms[i])
 
     def _parts(self, u: np.ndarray):

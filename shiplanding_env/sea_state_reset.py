@@ -155,17 +155,6 @@ NO_TABLES = (np.zeros(2), np.zeros(2), np.zeros((3, 2, 2, 2)))
 _compiled: dict = {}
 
 
-def compiled():
-    """The compiled ``(rao_response, fill_world, peak_heave_rate)`` (compiled on first use, cached on disk)."""
-    if "fill_world" not in _compiled:
-        from shiplanding_env.simulator import WORLD, compile_with_world
-
-        _compiled["rao_response"] = compile_with_world(rao_response, _search_right)
-        _compiled["fill_world"] = compile_with_world(fill_world)
-        _compiled["peak_heave_rate"] = WORLD["peak_heave_rate"]
-    return _compiled["rao_response"], _compiled["fill_world"], _compiled["peak_heave_rate"]
-
-
 def compiled_rows(count: int):
     """The compiled :func:`fill_rows` for ``count`` rows: over numba's threads from 2 rows on, else on this one."""
     if "rows" not in _compiled:
