@@ -73,6 +73,8 @@ def episode_figures(episode: Episode, params: QuadrotorParams) -> dict:
         "success": bool(landing and landing.success),
         "touched_deck": landing is not None,
         "on_pad": bool(landing and landing.on_pad),
+        # The contact phase's outcome (docs/contact.md) where touchdowns are judged by contact, else "".
+        "outcome": (landing.outcome or "") if landing else "",
         "time_to_land": landing.time if landing else math.nan,
         "steps": int(len(episode.actions)),
         "control_effort": control_effort(episode.actions, episode.control_period, params),

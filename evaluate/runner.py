@@ -72,6 +72,7 @@ from shiplanding.evaluate import ray_backend
 from shiplanding.evaluate.files import WriteError, replacing, writing
 from shiplanding.evaluate.job_runner import InThisProcess, ProcessPool, as_finished
 from shiplanding.evaluate.metrics import FORECAST_COLUMNS, LANDING_FIGURES
+from shiplanding.evaluate.suites import WEATHER_COLUMNS
 from shiplanding.evaluate.worker import (
     ERROR,
     BackendError,
@@ -91,10 +92,10 @@ __all__ = [  # with what a caller of run() meets: its tasks, the error rows, the
 SCENARIO_COLUMNS = tuple(Scenario().describe())
 EPISODE_COLUMNS = (
     "controller", "suite", "condition", "seed", "episode", "termination_reason", "success", "touched_deck", "on_pad",
-    *LANDING_FIGURES, "time_to_land", "control_effort", "steps", "qp_failures", "ipopt_failures",
-    *FORECAST_COLUMNS, *SCENARIO_COLUMNS,
+    "outcome", *LANDING_FIGURES, "time_to_land", "control_effort", "steps", "qp_failures", "ipopt_failures",
+    *FORECAST_COLUMNS, *SCENARIO_COLUMNS, *WEATHER_COLUMNS,
 )
-_TEXT_COLUMNS = {"controller", "suite", "condition", "termination_reason", "deck_model"}
+_TEXT_COLUMNS = {"controller", "suite", "condition", "termination_reason", "outcome", "deck_model"}
 _BOOL_COLUMNS = {"success", "touched_deck", "on_pad"}
 _INT_COLUMNS = {"seed", "episode", "steps", "qp_failures", "ipopt_failures", "components"}
 TIMING_COLUMNS = ("controller", "episode", "episode_wall_s", "solve_median_ms", "solve_max_ms",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from functools import partial
 
@@ -46,9 +47,15 @@ def _draws(sampler, rng: np.random.Generator, episodes: int) -> Iterator[Scenari
         yield sampler.sample(rng)
 
 
+WEATHER_COLUMNS = ("u10", "wind_direction_deg")
+"""The weather's columns of ``episodes.csv`` (:meth:`Weather.describe <shiplanding_env.weather.Weather.describe>`):
+the mean wind at 10 m [m/s] and the direction it blows towards [deg]; nan for a scenario without a weather."""
+
+
 def scenario_parameters(scenario: Scenario) -> dict:
-    """The scenario figures the report breaks success down by (:meth:`Scenario.describe`)."""
-    return scenario.describe()
+    """The scenario's columns of ``episodes.csv``: :meth:`Scenario.describe`, then :data:`WEATHER_COLUMNS`."""
+    weather = scenario.weather.describe() if scenario.weather is not None else {}
+    return {**scenario.describe(), **{key: weather.get(key, math.nan) for key in WEATHER_COLUMNS}}
 
 
 def seeded_scenarios(count: int, first_seed: int = 0, env_id: str = "ShipLanding-v0",

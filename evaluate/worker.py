@@ -176,7 +176,7 @@ def error_row(task: Task) -> dict:
     columns describe the episode's scenario as in any row."""
     return {"controller": task.controller, "suite": task.suite, "condition": task.condition, "seed": task.seed,
             "episode": task.episode, "termination_reason": ERROR, "success": False, "touched_deck": False,
-            "on_pad": False, **dict.fromkeys(LANDING_FIGURES, math.nan), **dict.fromkeys(FORECAST_COLUMNS, math.nan),
-            "time_to_land": math.nan,
+            "on_pad": False, "outcome": "", **dict.fromkeys(LANDING_FIGURES, math.nan),
+            **dict.fromkeys(FORECAST_COLUMNS, math.nan), "time_to_land": math.nan,
             "control_effort": math.nan, "steps": 0, "qp_failures": 0, "ipopt_failures": 0,
             **scenario_parameters(task.scenario)}

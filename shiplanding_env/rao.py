@@ -226,7 +226,8 @@ class RaoTable:
 
         Parameters
         ----------
-        path : the ``.npz`` file; None for :data:`DEFAULT_TABLE`.
+        path : the ``.npz`` file; None for the shipped table of ``hull`` (:data:`shiplanding_env.hulls.HULLS`),
+            or :data:`DEFAULT_TABLE` when ``hull`` is None too.
         hull : if given, the ``hull_id`` the table must be for (a table of another hull raises).
 
         Raises
@@ -237,6 +238,13 @@ class RaoTable:
         """
         if path is not None and not isinstance(path, (str, Path)):
             raise ValueError(f"RAO table path must be a str or a Path (or None for the shipped table), got {path!r}")
+        if path is None and hull is not None:
+            from shiplanding_env.hulls import HULLS, shipped_table
+
+            path = shipped_table(hull)
+            if path is None:
+                raise ValueError(f"no shipped RAO table for hull {hull!r}; the shipped hulls are "
+                                 f"{sorted(h.hull_id for h in HULLS.values())} (or give the table's path)")
         path = DEFAULT_TABLE if path is None else Path(path)
         if not path.is_file():
             raise ValueError(f"RAO table {path}: no such file")

@@ -194,10 +194,12 @@ def _hover_start(rng: np.random.Generator) -> dict:
     return _hover_start_from(rng.random(6))
 
 
-def _hover_start_from(u) -> dict:
+def _hover_start_from(u, distance=(2.0, 4.0)) -> dict:
     """:func:`_hover_start` from its 6 U(0, 1) draws ``u``: ``rng.uniform(low, high)`` is
-    ``low + (high - low) * rng.random()``, so the numbers are the same."""
-    distance, bearing, altitude = 2.0 + (4.0 - 2.0) * u[0], 2 * math.pi * u[1], 2.0 + (3.0 - 2.0) * u[2]
+    ``low + (high - low) * rng.random()``, so the numbers are the same. ``distance``: the range of the
+    horizontal distance from the vessel, m (the paper suites' 2-4 m by default)."""
+    near, far = distance
+    distance, bearing, altitude = near + (far - near) * u[0], 2 * math.pi * u[1], 2.0 + (3.0 - 2.0) * u[2]
     roll, pitch = -0.05 + (0.05 - -0.05) * u[3], -0.05 + (0.05 - -0.05) * u[4]
     yaw = -math.pi / 6 + (math.pi / 6 - -math.pi / 6) * u[5]
     return {
@@ -272,7 +274,8 @@ class SeaStateSampler(UniformScenarioSampler):
     equal bins over [0.5, 4] omega_p, one direction drawn from the spreading, a random phase, the
     amplitudes rescaled so that the elevation's variance is Hs^2 / 16.
 
-    The vessel moves at a constant U(0, 1) m/s at a heading U(0, 360) deg. With ``deck="rao"`` its deck
+    The vessel moves at a constant U(0, 1) m/s at a heading U(0, 360) deg. With ``deck="rao"`` (and ``hull``
+    ``"usv4"``, the default; ``"workboat12"`` is the 12 m hull of :data:`shiplanding_env.hulls.HULLS`) its deck
     heaves, rolls and pitches as the shipped hull does (the box-barge USV ``usv_box_L4.0_B3.0_T0.40``:
     4.0 m x 3.0 m, 0.40 m draft, its RAOs computed with capytaine; ``docs/hull.md``), each wave component
     taken at its encounter frequency and its direction relative to the heading; with ``"wave_slope"`` the
@@ -311,7 +314,9 @@ class SeaStateSampler(UniformScenarioSampler):
 
     queue_block = 1  # the vector env prepares one scenario ahead per env (a world is 25 + 18 M floats)
 
-    def __init__(self, codes=(2, 3, 4), components: int = SEA_STATE_COMPONENTS, deck: str = "rao") -> None:
+    def __init__(self, codes=(2, 3, 4), components: int = SEA_STATE_COMPONENTS, deck: str = "rao",
+                 hull: str = "usv4") -> None:
+        from shiplanding_env.hulls import hull as shipped_hull
         from shiplanding_env.spectra import SEA_STATES
 
         given = codes
@@ -331,14 +336,25 @@ class SeaStateSampler(UniformScenarioSampler):
         if deck not in ("rao", "rao6", "wave_slope"):
             raise ValueError(f"SeaStateSampler deck must be 'rao' or 'wave_slope' (or 'rao6', the RAO deck of six "
                              f"dofs), got {deck!r}")
+        self.hull = shipped_hull(hull)
         self.codes, self.components, self.deck = codes, components, deck
         self.max_components = components
         self.draws = 13 + 3 * components
-        self._deck_model = RaoDeck(dofs=6) if deck == "rao6" else RaoDeck() if deck == "rao" else WaveSlopeDeck()
+        # The USV's RaoDeck names no hull (its scenario dicts stay as they were written before there were two).
+        hull_id = None if self.hull.name == "usv4" else self.hull.hull_id
+        self._deck_model = (RaoDeck(dofs=6, hull=hull_id) if deck == "rao6" else RaoDeck(hull=hull_id)
+                            if deck == "rao" else WaveSlopeDeck())
         self._rao_tables = None  # the RAO table's arrays for the compiled lookup, on first use
 
     def __repr__(self) -> str:
-        return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r})"
+        hull = "" if self.hull.name == "usv4" else f", hull={self.hull.name!r}"
+        return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r}{hull})"
+
+    def _vessel(self, speed: float, heading: float) -> Vessel:
+        """The vessel at ``speed`` m/s on ``heading`` rad, with the pad and deck of :attr:`hull`."""
+        return Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
+                      deck_offset=self.hull.deck_height, deck_radius=self.hull.deck_radius,
+                      pad_radius=self.hull.pad_radius)
 
     def from_uniforms(self, u) -> Scenario:
         from shiplanding_env.spectra import SpectralComponents
@@ -406,9 +422,8 @@ class SeaStateSampler(UniformScenarioSampler):
             tp = float(preset.tp_range[0] + u[r, 3] * (preset.tp_range[1] - preset.tp_range[0]))
             speed = float(0.0 + (1.0 - 0.0) * u[r, 5 + 3 * m])
             heading = float(0.0 + (2 * math.pi - 0.0) * u[r, 6 + 3 * m])
-            vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                            deck_offset=DECK_HEIGHT)
-            rows.append((code, hs, tp, float(drawn[r]), vessel, _hover_start_from(u[r, 7 + 3 * m:])))
+            rows.append((code, hs, tp, float(drawn[r]), self._vessel(speed, heading),
+                         _hover_start_from(u[r, 7 + 3 * m:])))
             seas.append((hs, tp, float(wrapped[r])))
         phase = 0.0 + (TWO_PI - 0.0) * u[:, 5 + 2 * m:5 + 3 * m]
         arrays = components_from_uniform_rows(seas, "jonswap", DEFAULT_GAMMA, DEFAULT_SPREADING, u[:, 5:5 + m],
@@ -441,8 +456,9 @@ class SeaStateSampler(UniformScenarioSampler):
 
 
 DECK_HEIGHT = 0.40
-"""Height of the pad above the hull's centre of rotation in the sea-state suites (the shipped hull's deck
-above its waterline, where its centre of gravity is; docs/hull.md)."""
+"""Height of the pad above the hull's centre of rotation in the sea-state suites on the USV (its deck above its
+waterline, where its centre of gravity is; docs/hull.md); other hulls: :attr:`Hull.deck_height
+<shiplanding_env.hulls.Hull.deck_height>`."""
 
 WEATHER_MAX_WAVENUMBER = 9.9
 """Shortest waves of a :class:`WeatherSampler`'s sea, rad/m (0.63 m long): just under the 10 rad/m a
@@ -502,8 +518,11 @@ class WeatherSampler(SeaStateSampler):
       uniform, the angle between them is too), an angle or ``(low, high)`` in rad sets it per episode to the
       wind's direction plus ``U(low, high)`` (``math.pi``: a swell against the wind).
     * ``components`` (default 32, at least 4 per sea: 8 with a swell), ``deck`` (``"rao"``, ``"rao6"``,
-      ``"wave_slope"``) as :class:`SeaStateSampler`'s; ``vessel_speed``: a number or ``(low, high)`` in
-      [0, 10] m/s (default (0, 1), the sea-state suites').
+      ``"wave_slope"``) and ``hull`` (``"usv4"``, the default, or ``"workboat12"``:
+      :data:`shiplanding_env.hulls.HULLS`) as :class:`SeaStateSampler`'s; ``vessel_speed``: a number or
+      ``(low, high)`` in [0, 10] m/s (default (0, 1), the sea-state suites'); ``start_distance``: a number or
+      ``(low, high)`` in [0.5, 30] m, the quadrotor's horizontal distance from the vessel at the start (default
+      (2, 4), the sea-state suites').
 
     Per episode: the force, then ``U10 ~ U(force's range)`` and the wind direction ``~ U(-pi, pi)``
     (:meth:`WeatherPreset.sample <shiplanding_env.weather.WeatherPreset.sample>`), the swell's direction;
@@ -530,7 +549,7 @@ class WeatherSampler(SeaStateSampler):
 
     def __init__(self, forces=(3, 4, 5), fetch: float | None = None, duration: float | None = None, swell=None,
                  swell_offset=None, components: int = SEA_STATE_COMPONENTS, deck: str = "rao",
-                 vessel_speed=(0.0, 1.0)) -> None:
+                 vessel_speed=(0.0, 1.0), hull: str = "usv4", start_distance=(2.0, 4.0)) -> None:
         from shiplanding_env.weather import BEAUFORT, Swell, Weather, beaufort
 
         given = forces
@@ -558,7 +577,7 @@ class WeatherSampler(SeaStateSampler):
             raise ValueError(f"WeatherSampler components must be an integer in [{low}, 1024] "
                              f"({MIN_SEA_STATE_COMPONENTS} per sea, {seas} seas), got {components!r}")
         try:  # the deck (and the compiled fill's state) exactly as SeaStateSampler takes it
-            super().__init__(components=components, deck=deck)
+            super().__init__(components=components, deck=deck, hull=hull)
         except ValueError as err:
             raise ValueError(f"WeatherSampler: {err}") from err
         del self.codes  # a weather has no sea-state code
@@ -575,6 +594,9 @@ class WeatherSampler(SeaStateSampler):
         self.forces, self.fetch, self.duration, self.swell, self.swell_offset = forces, fetch, duration, swell, offset
         self.presets = tuple(presets)
         self.vessel_speed = _speed_range(vessel_speed)
+        self.start_distance = _number_pair("start_distance", start_distance,
+                                           "a number or (low, high) in m with 0.5 <= low <= high <= 30",
+                                           lambda low, high: 0.5 <= low <= high <= 30.0)
         self.draws = 12 + 3 * components
 
     def _check_draws(self, weather, preset) -> None:
@@ -597,7 +619,8 @@ class WeatherSampler(SeaStateSampler):
     def __repr__(self) -> str:
         return (f"WeatherSampler(forces={self.forces}, fetch={self.fetch!r}, duration={self.duration!r}, "
                 f"swell={self.swell!r}, swell_offset={self.swell_offset!r}, components={self.components}, "
-                f"deck={self.deck!r}, vessel_speed={self.vessel_speed})")
+                f"deck={self.deck!r}, vessel_speed={self.vessel_speed}, hull={self.hull.name!r}, "
+                f"start_distance={self.start_distance})")
 
     def weather(self, u):
         """The :class:`~shiplanding_env.weather.Weather` of a scenario's draws ``u`` (its first four)."""
@@ -624,10 +647,9 @@ class WeatherSampler(SeaStateSampler):
             components = weather.components_from_uniforms(u[r, 4:4 + 3 * m], m, WEATHER_MAX_WAVENUMBER)
             speed = float(low + (high - low) * u[r, 4 + 3 * m])
             heading = float(0.0 + (2 * math.pi - 0.0) * u[r, 5 + 3 * m])
-            vessel = Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                            deck_offset=DECK_HEIGHT)
             force = self.forces[min(int(u[r, 0] * len(self.forces)), len(self.forces) - 1)]
-            rows.append((force, weather.hs, weather.tp, weather, vessel, _hover_start_from(u[r, 6 + 3 * m:])))
+            rows.append((force, weather.hs, weather.tp, weather, self._vessel(speed, heading),
+                         _hover_start_from(u[r, 6 + 3 * m:], self.start_distance)))
             drawn.append((components.kx, components.ky, components.amplitude, components.phase))
         return rows, tuple(np.array([d[i] for d in drawn]) for i in range(4))
 

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, special
 
+from shiplanding_env.hulls import HULLS
 from shiplanding_env.params import GRAVITY
 from shiplanding_env.rao import (
     DEFAULT_HULL,
@@ -36,6 +37,12 @@ REPO = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def table() -> RaoTable:
     return RaoTable.load()
+
+
+@pytest.fixture(scope="module", params=sorted(HULLS))
+def any_table(request) -> RaoTable:
+    """Each shipped hull's table, for the checks that hold for any hull (tests/test_workboat.py: the 12 m one's own)."""
+    return RaoTable.load(hull=HULLS[request.param].hull_id)
 
 
 def column(table: RaoTable, degrees: float) -> int:
@@ -61,7 +68,8 @@ def test_shipped_table_loads(table):
     assert "RaoTable(hull_id='usv_box" in repr(table)
 
 
-def test_long_waves_heave_rides_the_surface(table):
+def test_long_waves_heave_rides_the_surface(any_table):
+    table = any_table
     heave = table.heave[0]  # omega = 0.2 rad/s: wavelength 1.5 km, 385 hull lengths
     np.testing.assert_allclose(np.abs(heave), 1.0, atol=1e-4)
     np.testing.assert_allclose(np.angle(heave), 0.0, atol=1e-3)
@@ -72,8 +80,9 @@ def test_long_waves_heave_rides_the_surface(table):
 
 
 @pytest.mark.parametrize("omega", [0.2, 0.1])  # on the grid's first point, and below the grid
-def test_long_waves_pitch_and_roll_follow_the_wave_slope(table, omega):
+def test_long_waves_pitch_and_roll_follow_the_wave_slope(any_table, omega):
     """Pitch = -d(eta)/dx (bow down when the surface falls ahead): -i k cos(beta); roll = +i k sin(beta)."""
+    table = any_table
     k = omega**2 / GRAVITY
     beta = np.radians([0.0, 45.0, 90.0, 135.0, 180.0, 270.0])
     heave, roll, pitch = table.evaluate(omega, beta)
@@ -85,8 +94,9 @@ def test_long_waves_pitch_and_roll_follow_the_wave_slope(table, omega):
     assert np.degrees(np.angle(roll[2])) == pytest.approx(90.0, abs=0.5)
 
 
-def test_symmetry_of_the_hull(table):
+def test_symmetry_of_the_hull(any_table):
     """Port/starboard (beta -> -beta) and fore/aft (beta -> pi - beta) mirror planes of the box."""
+    table = any_table
     n = table.direction.size
     mirror_y = [(-j) % n for j in range(n)]
     mirror_x = [(n // 2 - j) % n for j in range(n)]
@@ -109,7 +119,8 @@ def test_symmetry_of_the_hull(table):
     np.testing.assert_allclose(r_port, -r_stbd, atol=tol)
 
 
-def test_short_waves_do_not_move_the_hull(table):
+def test_short_waves_do_not_move_the_hull(any_table):
+    table = any_table
     for dof in ("heave", "roll", "pitch"):
         rao = table.motions[dof]
         assert np.abs(rao[-1]).max() < 5e-3 * np.abs(rao).max(), dof  # at 8 rad/s (wavelength 0.96 m)
@@ -229,18 +240,23 @@ def test_added_mass_is_positive_and_heave_has_the_size_of_a_floating_elliptical_
         assert np.all(added[:, n, n] > 0.0) and np.all(damping[:, n, n] >= 0.0), MOTION_DOFS[n]
 
 
-def test_radiation_damping_is_the_haskind_relation_of_the_excitation(table):
+def test_radiation_damping_is_the_haskind_relation_of_the_excitation(any_table):
     """Haskind-Newman in deep water (Newman, *Marine Hydrodynamics*, 1977, sec. 6.19):
     ``B_jj = k / (8 pi rho g V_g) int_0^2pi |X_j(beta)|^2 d beta`` with the group velocity ``V_g = g / (2 omega)``:
     the radiation problems (B) against the diffraction ones (the excitation X), through energy conservation.
-    The integral over the table's 24 directions (trapezoid rule on the full circle, exact for the low harmonics
-    |X|^2 has at these frequencies). Measured: within 0.2-0.8 % of the table's B for heave, roll and pitch up to
-    4 rad/s (BEM discretisation); above, 15 degrees no longer resolve |X(beta)|^2 (3 % at 5 rad/s, 6 % at 5.5).
+    The integral over the table's directions (trapezoid rule on the full circle, exact for the low harmonics
+    |X|^2 has at these frequencies). Measured on the USV: within 0.2-0.8 % of the table's B for heave, roll and
+    pitch up to 4 rad/s (BEM discretisation); above, 15 degrees no longer resolve |X(beta)|^2 (3 % at 5 rad/s,
+    6 % at 5.5). On the 12 m workboat: within 0.8 % up to 3 rad/s (waves of 6.8 m, 0.57 of its length);
+    above, the production mesh's B of this long hull in short waves departs (-1.8 % at 3.3 rad/s, -5.6 % at 4),
+    a discretisation error that the fine mesh reduces (-4.4 % at 4 rad/s) and 144 directions do not change
+    (docs/hull.md); from 4 rad/s on its heave, roll and pitch RAOs are below 5 % of their peaks.
     """
+    table = any_table
     hydro = table.hydrodynamics
     omega = table.omega
     k = omega**2 / G
-    band = omega <= 4.0
+    band = omega <= (4.0 if table.hull_id == DEFAULT_HULL else 3.0)
     for n in (2, 3, 4):
         integral = 2.0 * math.pi * np.mean(np.abs(hydro["excitation"][:, :, n]) ** 2, axis=1)
         haskind = k / (8.0 * math.pi * RHO * G * (G / (2.0 * omega))) * integral
@@ -248,8 +264,9 @@ def test_radiation_damping_is_the_haskind_relation_of_the_excitation(table):
                                    err_msg=MOTION_DOFS[n])
 
 
-def test_table_solves_the_equation_of_motion(table):
+def test_table_solves_the_equation_of_motion(any_table):
     """``[-omega^2 (M + A) - i omega (B + B_visc) + C] X = F`` at every grid point (exp(-i omega t) convention)."""
+    table = any_table
     hydro = table.hydrodynamics
     w = table.omega[:, None, None]
     impedance = (-w**2 * (hydro["inertia_matrix"] + hydro["added_mass"])
@@ -313,7 +330,8 @@ def test_world_response_lags_the_wave_for_either_sign_of_the_encounter_rate(tabl
                                atol=1e-12)
 
 
-def test_world_response_beam_and_head_seas(table):
+def test_world_response_beam_and_head_seas(any_table):
+    table = any_table
     k, speed = 1.0, 0.5
     omega = math.sqrt(GRAVITY * k)
     heave, roll, pitch = table.world_response(np.array([[0.0, k], [-k, 0.0]]), (speed, 0.0))
@@ -382,6 +400,8 @@ def test_loader_errors_name_the_file_and_the_problem(tmp_path, table):
     with pytest.raises(ValueError, match="string 'hull_id'"):
         RaoTable.load(write_copy(tmp_path, metadata=np.array(json.dumps({"draft_m": 0.4}))))
     with pytest.raises(ValueError, match=r"is for hull 'usv_box_L4\.0_B3\.0_T0\.40', not the requested 'catamaran'"):
+        RaoTable.load(DEFAULT_TABLE, hull="catamaran")
+    with pytest.raises(ValueError, match=r"no shipped RAO table for hull 'catamaran'; the shipped hulls are \['usv"):
         RaoTable.load(hull="catamaran")
     with pytest.raises(ValueError, match=r"motions must hold \['heave', 'roll', 'pitch'\]"):
         RaoTable(omega=table.omega, direction=table.direction, motions={"heave": table.heave})
@@ -397,11 +417,14 @@ def _compute_raos_module():
 @pytest.mark.skipif(importlib.util.find_spec("capytaine") is None,
                     reason="capytaine is not installed (not a dependency of shiplanding; install it, e.g. "
                            "pip install 'capytaine>=3.0', to recompute a table point with the BEM solver)")
-def test_table_matches_a_fresh_capytaine_solve(table):
-    """Near the heave resonance, bow-quartering following seas (45 deg): the production mesh again."""
+@pytest.mark.parametrize("name, omega", [("usv4", 2.85), ("workboat12", 2.3)])
+def test_table_matches_a_fresh_capytaine_solve(name, omega):
+    """Near each hull's heave resonance, bow-quartering following seas (45 deg): the production mesh again."""
     tools = _compute_raos_module()
-    i, j = int(np.argmin(np.abs(table.omega - 2.85))), column(table, 45.0)
-    body = tools.build_body(tools.RESOLUTIONS["production"])
+    hull = tools.HULLS[name]
+    table = RaoTable.load(hull=hull["hull_id"])
+    i, j = int(np.argmin(np.abs(table.omega - omega))), column(table, 45.0)
+    body = tools.build_body(hull["resolutions"]["production"], hull)
     data = tools.solve(body, [table.omega[i]], [table.direction[j]])
     fresh = tools.motions(data, table.hydrodynamics["viscous_damping"])[0, 0]
     for n, dof in enumerate(MOTION_DOFS):
