@@ -28,6 +28,7 @@ import numpy as np
 from shiplanding_env import sensor_world
 from shiplanding_env.disturbances import ConstantWind, FixedAirframe, ObservationNoise
 from shiplanding_env.observation import OBSERVATIONS
+from shiplanding_env.tiers import TIER_EPISODE_STEPS, TIER_LIST
 
 
 def _noise(world: dict) -> dict:
@@ -48,6 +49,15 @@ CONDITIONS = {
     "sensors-calm": lambda world: {"observation": "sensors"},
 }
 """Condition name -> function of the suite's world arguments giving the arguments the condition adds."""
+
+
+def _tier_condition(tier) -> Callable[[dict], dict]:
+    return lambda world: {**tier.world_kwargs(), "max_episode_steps": TIER_EPISODE_STEPS}
+
+
+for _tier in TIER_LIST:  # the benchmark tiers' worlds (shiplanding_env.tiers): "tier-calm", ...
+    CONDITIONS[_tier.sampler_name] = _tier_condition(_tier)
+del _tier
 
 
 def condition(name: str) -> Callable[[dict], dict]:

@@ -12,10 +12,13 @@ import numpy as np
 import shiplanding_env  # noqa: F401  (registers ShipLanding-v0)
 from shiplanding_env import Scenario
 from shiplanding_env.samplers import PaperSeaSampler, RandomSeaSampler, SeaStateSampler
+from shiplanding_env.tiers import TIER_LIST
 
 SUITES = {"paper": PaperSeaSampler, "random": RandomSeaSampler, "sea-states": SeaStateSampler,
           **{f"sea-state-{code}": partial(SeaStateSampler, codes=(code,)) for code in (2, 3, 4, 5)}}
-"""Evaluation suites by name: each a scenario sampler (``shiplanding_env.samplers``) drawn in sequence."""
+"""Evaluation suites by name: each a scenario sampler (``shiplanding_env.samplers``) drawn in sequence; the
+benchmark tiers' (``tier-calm``, ...) are their samplers (:mod:`shiplanding_env.tiers`)."""
+SUITES.update({tier.sampler_name: tier.sampler for tier in TIER_LIST})
 
 
 def register_suite(name: str, factory) -> None:

@@ -15,17 +15,24 @@ from shiplanding_env.disturbances import register_disturbance
 from shiplanding_env.landing import ROLLING_DECK_THRESHOLDS, Landing, SuccessThresholds, landing_report
 from shiplanding_env.params import GRAVITY, QuadrotorParams
 from shiplanding_env.reward import RewardWeights
-from shiplanding_env.samplers import ScenarioSampler, UniformScenarioSampler, make_sampler, sample_paper_scenario
+from shiplanding_env.samplers import (
+    ScenarioSampler,
+    UniformScenarioSampler,
+    make_sampler,
+    register_sampler,
+    sample_paper_scenario,
+)
 from shiplanding_env.scenario import Scenario, StartState
 from shiplanding_env.sea import DeckMotion, MonochromaticWave, PointFloatDeck, Sea, Vessel, WaveComponents
 from shiplanding_env.sensors import SensorModel
+from shiplanding_env.tiers import TIER_EPISODE_STEPS, TIER_LIST, TIERS, tier_env_ids
 
 __all__ = [
     "GRAVITY", "Briefing", "DeckMotion", "Landing", "MonochromaticWave", "PointFloatDeck", "QuadrotorParams",
     "RewardWeights", "Scenario", "ScenarioSampler", "Sea", "StartState", "SuccessThresholds",
     "UniformScenarioSampler", "Vessel", "WaveComponents", "landing_report", "make_sampler",
     "sample_paper_scenario", "SensorModel", "ShipLandingEnv", "MAX_EPISODE_STEPS", "ENV_IDS", "world_kwargs",
-    "id_world", "sensor_world",
+    "id_world", "sensor_world", "TIERS", "TIER_IDS",
 ]
 __version__ = "0.1.0"
 
@@ -123,10 +130,15 @@ readings and a late deck broadcast, wind with gusts and an airframe that differs
 their controllers are briefed without the sea (:meth:`Briefing.public`).
 """
 
+TIER_IDS = tier_env_ids()
+"""The benchmark tiers' ids (:mod:`shiplanding_env.tiers`, :data:`TIERS`) and the arguments each fixes: every tier in
+the three action modes, each with a time limit of :data:`~shiplanding_env.tiers.TIER_EPISODE_STEPS`."""
+
+
 def id_world(env_id: str, env_kwargs: dict | None = None) -> dict:
     """The :class:`ShipLandingEnv` arguments of ``gym.make(env_id, **env_kwargs)``: the id's registered ones
-    (none for an id outside :data:`ENV_IDS`), then ``env_kwargs``."""
-    return {**ENV_IDS.get(env_id, {}), **(env_kwargs or {})}
+    (none for an id outside :data:`ENV_IDS` and :data:`TIER_IDS`), then ``env_kwargs``."""
+    return {**ENV_IDS.get(env_id, TIER_IDS.get(env_id, {})), **(env_kwargs or {})}
 
 
 for _env_id, _env_kwargs in ENV_IDS.items():
@@ -138,7 +150,18 @@ for _env_id, _env_kwargs in ENV_IDS.items():
             max_episode_steps=MAX_EPISODE_STEPS,
             kwargs=dict(_env_kwargs),
         )
-del _env_id, _env_kwargs
+for _env_id, _env_kwargs in TIER_IDS.items():
+    if _env_id not in registry:
+        register(
+            id=_env_id,
+            entry_point="shiplanding_env.env:ShipLandingEnv",
+            vector_entry_point="shiplanding_env.vector:ShipLandingVectorEnv",
+            max_episode_steps=TIER_EPISODE_STEPS,
+            kwargs=dict(_env_kwargs),
+        )
+for _tier in TIER_LIST:
+    register_sampler(_tier.sampler_name, _tier.sampler)
+del _env_id, _env_kwargs, _tier
 
 
 def __getattr__(name):
