@@ -56,6 +56,9 @@ nav:
       - Switched NMPC: controllers/switched-nmpc.md
       - Robust NMPC: controllers/robust-nmpc.md
       - PPO agents: controllers/ppo.md
+  - Benchmark:
+      - The tiers and the protocol: benchmark.md
+      - Leaderboard: leaderboard.md
   - Results: results.md
   - Performance: performance.md
   - Open problems: open-problems.md

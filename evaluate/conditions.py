@@ -16,6 +16,9 @@ every controller meets the same gusts, airframe and sensor noise in the same epi
                    observation, a mean wind of 0-5 m/s with Dryden gusts and an airframe drawn
                    per episode; the controller is briefed without the sea
 ``sensors-calm``   the sensor observation alone (no wind, nominal airframe)
+``tier-<name>``    a benchmark tier's world (:mod:`shiplanding_env.tiers`) on its own suite
+                   ``tier-<name>``: sensors, the weather's wind, airframe, contact touchdowns,
+                   600 steps (``shiplanding-benchmark`` runs these)
 =================  ==========================================================================
 """
 

@@ -982,6 +982,41 @@ class ContactJudge:
     episode's world, at most 0.1 s (its cubic Hermite rows follow a deck of periods over 3 s to about 1e-5 of its
     motion at 0.05 s). A dict of these fields (the gear, policy and criteria as dicts of theirs) is taken too
     (:meth:`from_dict`, as a spec's JSON gives it back).
+
+    The sections below are what the id pages of the docs take from this judge (``docs/hooks/env_pages.py``), for
+    an id registered with ``touchdown="contact"`` (its defaults).
+
+    ## Description
+
+    A touchdown is judged by its contact phase, not by thresholds on the state at first contact: from that
+    state, the rotors' thrust and the disturbance's force at touchdown, the compiled contact model
+    (``docs/contact.md``) simulates the next 1.5 s of the quadrotor standing on four skid feet on the
+    episode's deck as it moves, each foot a compliant contact with Coulomb friction (friction 0.65, restitution
+    0.3), the body the episode's airframe (its mass, inertia and thrust deviations under an airframe mismatch),
+    the rotors' thrust falling to 10 % of the hover thrust over 0.1 s with no torques. Its outcome,
+    ``info["landing"]["outcome"]``, is what the body did: ``held`` (it stayed on the pad, on its four feet),
+    ``tipped`` (it fell over its gear), ``slid`` (its gear centre moved more than 0.1 m over the deck, or off
+    the pad), ``bounced`` (no foot on the deck for 0.2 s, or the lowest 5 cm above it), ``hard`` (a foot closed
+    on the deck faster than 2.5 m/s), ``unsettled`` (still rocking on some of its feet at the end) or
+    ``off_pad`` (the gear centre was already off the pad at touchdown). A body settled on its four feet at idle
+    thrust (within 2 cm/s and 0.1 rad/s of the deck's motion for 30 ms) that the deck then holds
+    quasi-statically to the end of the phase is ``held`` early. A touchdown is a success when it is on the pad
+    and its outcome is ``held``; the ``thresholds`` do not decide it: they are kept only as
+    ``threshold_success`` in ``info["landing"]``, their verdict on the state at first contact.
+
+    ## Rewards
+
+    The touchdown reward's success bonus (``RewardWeights.success_bonus``) follows the contact phase's
+    ``success`` (``held`` on the pad), not the thresholds'; its other terms (impact speed, peak height,
+    horizontal speed) are taken from the state at first contact, as without the contact phase.
+
+    ## Episode End
+
+    The episode still ends at the first contact (``"touchdown"``): the contact phase is simulated from it
+    within that step and does not advance the episode's time. ``info["landing"]`` adds ``outcome``,
+    ``threshold_success`` and the phase's ``outcome_time``, ``foot_impact_speed``, ``rebound_speed``,
+    ``max_slide``, ``max_relative_tilt``, ``bounce_height`` and ``peak_force`` to the thresholds' fields, and
+    its ``success`` is ``on_pad and outcome == "held"``.
     """
 
     gear: LandingGear = LandingGear()

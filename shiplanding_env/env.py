@@ -205,7 +205,7 @@ _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wav
       then withholds the sea, see ``docs/sensors.md``).
     * ``sensors``: the :class:`~shiplanding_env.sensors.SensorModel` (noise, bias, latency) of the
       ``"sensors"`` observation (default ``SensorModel()``).
-    * ``touchdown``: how a touchdown on the deck is judged. ``"thresholds"`` (every registered id):
+    * ``touchdown``: how a touchdown on the deck is judged. ``"thresholds"`` (every id of ``ENV_IDS``):
       by ``thresholds`` on the state at first contact. ``"contact"``, or a
       :class:`~shiplanding_env.contact.ContactJudge` (landing gear, friction, restitution, rotor
       policy after touchdown, outcome criteria; or a dict of its fields): by what the quadrotor does
@@ -216,12 +216,14 @@ _DOC = r"""Land a quadrotor on a vessel heaving in a monochromatic sea, at a wav
 
     ## Version History
 
-    * v0: initial version (the paper's benchmark; golden outputs in ``tests/data`` guard it)."""
+    * v0: initial version (the paper's benchmark; golden outputs in ``tests/data`` guard it).
+    * v1: the benchmark tiers' ids (``ShipLanding-Calm-v1``, ...; ``shiplanding_env.tiers``), new worlds: the v0
+      ids are unchanged."""
 
 
 TOUCHDOWN_JUDGEMENTS = ("thresholds", "contact")
-"""The names ``touchdown=`` takes: the thresholds on the state at first contact (every registered id), or
-the contact phase with :class:`~shiplanding_env.contact.ContactJudge`'s defaults."""
+"""The names ``touchdown=`` takes: the thresholds on the state at first contact (every id of ``ENV_IDS``), or
+the contact phase (the benchmark tiers' ids) with :class:`~shiplanding_env.contact.ContactJudge`'s defaults."""
 
 
 def touchdown_judge(touchdown) -> ContactJudge | None:

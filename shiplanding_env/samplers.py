@@ -545,6 +545,76 @@ class WeatherSampler(SeaStateSampler):
     than :data:`WEATHER_MAX_AMPLITUDE` or steeper than breaking (:meth:`Weather.component_bounds
     <shiplanding_env.weather.Weather.component_bounds>`; the young coastal seas of forces 4-7 need 5-8
     components, open-ocean force 7 needs 11).
+
+    The sections below are what the id pages of the docs take from this sampler (``docs/hooks/env_pages.py``).
+
+    ## Description
+
+    A sea raised by the weather, drawn per episode: a Beaufort force uniformly from ``forces``, then the mean
+    wind at 10 m, U10, uniformly in the force's range of the WMO Beaufort scale
+    (:data:`shiplanding_env.weather.BEAUFORT`: force 3 3.4-5.4 m/s, 4 5.5-7.9 m/s, 5 8.0-10.7 m/s, 6
+    10.8-13.8 m/s, 7 13.9-17.1 m/s), and the direction it blows towards U(-180, 180) deg. The wind sea follows
+    from the wind and the ``fetch`` (``None``: the open ocean, a fully developed sea; 10 km: coastal waters) by
+    the CEM wind-wave relation (US Army Corps of Engineers, Coastal Engineering Manual EM 1110-2-1100 Part II-2,
+    eqs II-2-36 to II-2-38: the fetch-limited Hs and Tp of the wind's friction velocity, capped at the fully
+    developed sea's): a JONSWAP spectrum with DNV's gamma (DNV-RP-C205 3.5.5.5, from Tp / sqrt(Hs): 1, the
+    Pierson-Moskowitz spectrum, for a fully developed sea, up to 5 for a young fetch-limited one), the wind sea
+    travelling along the wind with cos-2s spreading (s = 10). With a ``swell``
+    (:class:`~shiplanding_env.weather.Swell`: its own Hs and Tp, JONSWAP gamma 3.3 and spreading s = 25 unless
+    it sets them) a second sea runs beside the wind sea, in its own direction or, with ``swell_offset``, in the
+    wind's plus ``U(swell_offset)``. The ``components`` deep-water wave components (32 by default) are shared
+    between the seas in proportion to their variance, at least 4 each, and each sea is synthesised as
+    :class:`SeaStateSampler`'s is: one random frequency inside each of as many equal bins over [0.5, 4]
+    omega_p (the top lowered to the 9.9 rad/m waves of :data:`WEATHER_MAX_WAVENUMBER` where the band would
+    pass them: the young coastal seas of Tp under 2.55 s), one direction drawn from its spreading, a random
+    phase, the amplitudes rescaled so that its variance is its spectrum's. The episode's Hs is that of all its
+    seas together and its Tp that of the sea which dominates their summed spectrum. The weather travels with
+    the scenario (``Scenario.weather``), so the wind that blows on the quadrotor
+    (:class:`~shiplanding_env.wind.WeatherWind`) is the one that raised the sea.
+
+    The vessel moves at a constant ``U(vessel_speed)`` m/s (U(0, 1) by default) at a heading U(0, 360) deg,
+    on the hull ``hull`` of :data:`shiplanding_env.hulls.HULLS`: ``"usv4"`` (the default), the 4 m x 3 m
+    box-barge USV, its pad 0.40 m above the waterline on a deck disc of 1.5 m radius, or ``"workboat12"``, a
+    12 m x 4 m box hull with a survey/patrol workboat's main dimensions, its pad 1.2 m above the waterline on
+    a deck disc of 2 m radius; the pad, 0.5 m in radius, is at the disc's centre, its height taken above the
+    hull's centre of rotation (its centre of gravity, on the waterline) along the deck normal, so the pad also
+    moves sideways as the deck tilts. With ``deck="rao6"`` (the benchmark tiers') the deck moves in six
+    degrees of freedom, surging, swaying, heaving, rolling, pitching and yawing as the hull's RAOs (computed
+    with capytaine; ``docs/hull.md``) answer each wave component at its encounter frequency and its direction
+    relative to the heading: its centre of rotation moves off the vessel's track and the deck turns with the
+    yaw. With ``"rao"`` the deck heaves, rolls and pitches about the track; with ``"wave_slope"`` it heaves
+    with the sea surface at the vessel and tilts with its slope.
+
+    ## Starting State
+
+    The quadrotor hovers (zero velocity and body rates) U(``start_distance``) m from the vessel (2-4 m by
+    default, as :class:`SeaStateSampler`'s) at any bearing, U(0.5, 1.5) m above the reference altitude, which
+    is 1 m above the episode's crest (``Scenario.crest``: the highest the pad centre reaches in the first 30 s,
+    on a 0.05 s grid refined around its largest); roll and pitch U(-0.05, 0.05) rad, yaw U(-30, 30) deg. The
+    weather is drawn first (the force, U10, the wind's direction, the swell's offset), then the sea's
+    components, the vessel's speed and heading and the start: ``12 + 3 components`` U(0, 1) variates in all.
+
+    ## Rewards
+
+    As :class:`SeaStateSampler`'s. With the ``"deck"`` and ``"sensors"`` observations (the tiers observe
+    ``"sensors"``) the shaping is taken relative to the moving pad centre (``d_xy``, ``v_rel_xy``) and against
+    the episode's crest (``Scenario.crest``, the pad centre's highest in the first 30 s): ``h_crest`` is the
+    centroid's height above it, and ``low`` is measured from 0.3 m (``safe_margin``) above the larger of it and
+    0 (the mean sea level), not above the sea's highest crest. At touchdown ``peak_height_error`` is taken at
+    the nearest local maximum of the true deck heave and ``v_xy`` relative to the pad;
+    ``RewardWeights().tilt_penalty`` is 0, so the relative tilt counts only through the success bonus (and so,
+    with ``touchdown="contact"``, only as far as it decides the contact phase's outcome).
+
+    ## Episode End
+
+    As :class:`SeaStateSampler`'s, on the hull's deck disc. Touchdown is the first contact of the landing-gear
+    point with the tilted deck plane (through the pad centre, normal to the deck) within the disc's radius
+    (1.5 m on ``"usv4"``, 2 m on ``"workboat12"``), horizontally, of the pad centre; beyond that disc the gear
+    meets the water (``"water"``). In ``info["landing"]``, ``impact_velocity`` is taken along the deck normal,
+    relative to the deck point under the gear, ``horizontal_speed`` relative to the pad, ``peak_time_error`` and
+    ``peak_height_error`` against the nearest local maximum of the true deck heave (found after the fact from
+    the known sea), and ``deck_roll``, ``deck_pitch``, ``deck_heave_rate``, ``deck_tilt_rate`` (how quiescent
+    the deck was) and ``relative_tilt`` (body z axis to deck normal) describe the moving deck at touchdown.
     """
 
     def __init__(self, forces=(3, 4, 5), fetch: float | None = None, duration: float | None = None, swell=None,

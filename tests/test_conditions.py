@@ -20,14 +20,18 @@ FAST = ["--episodes", "2", "--jobs", "1", "--no-progress"]
 
 
 def test_each_condition_makes_an_env_that_runs():
-    scenario = make_suite("sea-state-3", 1, 0)[0]
-    world = world_kwargs(scenario)
+    sea_state = make_suite("sea-state-3", 1, 0)[0]
     for name in CONDITIONS:
+        tier = name.startswith("tier-")  # a benchmark tier's world needs its suite's weather
+        scenario = make_suite(name, 1, 0)[0] if tier else sea_state
+        world = world_kwargs(scenario)
         env = gym.make("ShipLanding-v0", **{**world, **condition_kwargs(name, world)})
         obs, _ = env.reset(seed=1, options={"scenario": scenario})
         assert env.observation_space.contains(obs)
-        expected = "sensors" if name.startswith("sensors") else "deck"
+        expected = "sensors" if name.startswith("sensors") or tier else "deck"
         assert env.unwrapped.observation == expected
+        if tier:
+            assert env.spec.max_episode_steps == 600 and env.unwrapped.contact_judge is not None
         env.close()
     with pytest.raises(ValueError, match="unknown condition 'gale'"):
         condition_kwargs("gale", world)

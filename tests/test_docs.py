@@ -1,6 +1,7 @@
 """The README is a front door and the documentation site builds.
 
-* README.md has at most 250 lines, the install and test lines CI runs, and a table of every registered id.
+* README.md has at most 250 lines, the install and test lines CI runs, and a table of every id of ``ENV_IDS``
+  (the benchmark tiers' are on docs/benchmark.md).
 * Every relative link in README.md and docs/ points to a file that exists (a page of ``docs/envs/`` to one
   that ``docs/hooks/env_pages.py`` generates).
 * Every registered id's generated page has the sections of a Gymnasium env page, and describes its own world:
@@ -148,7 +149,9 @@ def _world_facts(env_id: str) -> list[tuple[str, str, bool]]:
     """``(section, text, expected)``: what the page of ``env_id`` must (``True``) and must not (``False``) say,
     from the parts of the env ``gymnasium.make(env_id)`` builds."""
     from shiplanding_env.disturbances import AirframeMismatch
-    from shiplanding_env.samplers import PaperSampler, SeaStateSampler
+    from shiplanding_env.hulls import HULLS
+    from shiplanding_env.samplers import PaperSampler, SeaStateSampler, WeatherSampler
+    from shiplanding_env.weather import BEAUFORT
     from shiplanding_env.wind import DrydenWind
 
     spec = gym.spec(env_id)
@@ -159,13 +162,26 @@ def _world_facts(env_id: str) -> list[tuple[str, str, bool]]:
     own = "Own description"
     facts = []
     sampler = unwrapped.scenario_sampler
-    if isinstance(sampler, SeaStateSampler):
-        facts += [(own, repr(sampler), True), (own, "WMO sea-state code", True), (own, "JONSWAP", True),
-                  (own, "heaves, rolls and pitches", True), (own, "RAO", True),
+    if isinstance(sampler, SeaStateSampler):  # a WeatherSampler is one too: the deck, the start, the rewards
+        facts += [(own, repr(sampler), True), (own, "JONSWAP", True), (own, "RAO", True),
                   (own, "point float", False), (own, "monochromatic", False),
+                  (own, f"`{sampler.hull.hull_id}`", True),
+                  *((own, other.hull_id, False) for other in HULLS.values() if other.name != sampler.hull.name),
                   ("Starting State", "1 m above the episode's crest", True),
                   ("Rewards", "Scenario.crest", True), ("Rewards", "relative to the moving pad centre", True),
                   ("Episode End", "tilted deck plane", True), ("Episode End", "along the deck normal", True)]
+        if sampler.deck == "rao6":
+            facts.append((own, "six degrees of freedom", True))
+    if isinstance(sampler, WeatherSampler):
+        lo, hi = sampler.start_distance
+        facts += [(own, "Beaufort", True), (own, "U10", True), (own, "CEM wind-wave relation", True),
+                  (own, "DNV", True), (own, "travelling along the wind", True), (own, "WMO sea-state code", False),
+                  ("Starting State", "U(`start_distance`) m from the vessel", True),
+                  ("Starting State", f"start_distance=({lo!r}, {hi!r})", True)]
+        facts += [(own, f"{BEAUFORT[force].name}: U10", force in sampler.forces) for force in BEAUFORT]
+    elif isinstance(sampler, SeaStateSampler):
+        facts += [(own, "WMO sea-state code", True), (own, "heaves, rolls and pitches", True),
+                  (own, "Beaufort", False), ("Starting State", "2-4 m from the vessel", True)]
     if isinstance(sampler, PaperSampler):
         facts += [("Starting State", "U(0.4, 0.6) m", True), ("Starting State", "Scenario.crest", False),
                   ("Rewards", "Scenario.crest", False), ("Episode End", "tilted deck plane", False)]
@@ -174,6 +190,17 @@ def _world_facts(env_id: str) -> list[tuple[str, str, bool]]:
                       (own, "never rolls or pitches", True), (own, "JONSWAP", False), (own, "RAO", False)]
         else:
             facts += [("Description", "monochromatic deep-water wave", True), ("Description", "JONSWAP", False)]
+    if unwrapped.contact_judge is not None:  # touchdown="contact": the contact phase decides success
+        facts += [(own, "`held`", True), (own, "on the pad and its outcome is `held`", True),
+                  (own, "only `threshold_success`", True), (own, "on the pad and within these limits", False),
+                  ("Rewards", "follows the contact phase's", True),
+                  ("Episode End", "does not advance the episode's time", True),
+                  ("Episode End", "they give only `threshold_success`", True)]
+    else:
+        facts += [("Rewards", "follows the contact phase's", False),
+                  ("Episode End", "they give only `threshold_success`", False)]
+        if world:
+            facts += [(own, "on the pad and within these limits", True), (own, "threshold_success", False)]
     tilt = unwrapped.thresholds.max_relative_tilt
     if tilt is not None:
         facts += [(own, f"`max_relative_tilt`: {math.degrees(tilt):.4g} deg", True), (own, "deck normal", True)]
@@ -322,7 +349,52 @@ def test_the_world_docstrings_state_the_code_s_numbers():
                 f"{math.degrees(m.deck_attitude):.1f} deg)",
                 f"`deck_latency` = {m.deck_latency:g} s", f"`deck_history` = {m.deck_history:g} s"]
     missing += [text for text in expected if text not in sensors]
+    missing += _weather_and_contact_numbers_missing()
     assert not missing, "world docstrings that do not state the code's numbers: " + repr(missing)
+
+
+def _weather_and_contact_numbers_missing() -> list[str]:
+    """The numbers of ``WeatherSampler``'s and ``ContactJudge``'s page sections that are not the code's."""
+    from shiplanding_env.contact import ContactJudge
+    from shiplanding_env.hulls import HULLS
+    from shiplanding_env.reward import RewardWeights
+    from shiplanding_env.samplers import SEA_STATE_COMPONENTS, WEATHER_MAX_WAVENUMBER, WeatherSampler
+    from shiplanding_env.scenario import CREST_HORIZON
+    from shiplanding_env.spectra import DEFAULT_BAND, DEFAULT_GAMMA
+    from shiplanding_env.weather import BEAUFORT, MIN_COMPONENTS_PER_SEA, SWELL_SPREADING, WIND_SEA_SPREADING
+
+    hook = _hook()
+    weather = {k: _flat(hook.markdown(v)) for k, v in hook.docstring_sections(WeatherSampler.__doc__)[1].items()}
+    sampler = WeatherSampler()
+    usv, workboat = HULLS["usv4"], HULLS["workboat12"]
+    expected = {"Description": [
+        *(f"{force} {p.u10_range[0]:.1f}-{p.u10_range[1]:.1f} m/s" for force, p in BEAUFORT.items()),
+        f"cos-2s spreading (s = {WIND_SEA_SPREADING:g})",
+        f"gamma {DEFAULT_GAMMA:g} and spreading s = {SWELL_SPREADING:g}",
+        f"({SEA_STATE_COMPONENTS} by default)", f"at least {MIN_COMPONENTS_PER_SEA} each",
+        f"over [{DEFAULT_BAND[0]:g}, {DEFAULT_BAND[1]:g}] omega_p", f"{WEATHER_MAX_WAVENUMBER:g} rad/m",
+        f"U(0, {sampler.vessel_speed[1]:g}) by default",
+        f"pad {usv.deck_height:.2f} m above the waterline on a deck disc of {usv.deck_radius:g} m radius",
+        f"pad {workboat.deck_height:g} m above the waterline on a deck disc of {workboat.deck_radius:g} m radius",
+        f"the pad, {usv.pad_radius:g} m in radius", f"pad, {workboat.pad_radius:g} m in radius"],
+        "Starting State": [f"{sampler.start_distance[0]:g}-{sampler.start_distance[1]:g} m by default",
+                           f"first {CREST_HORIZON:g} s", f"`{sampler.draws - 3 * sampler.components} + 3 components`"],
+        "Rewards": [f"first {CREST_HORIZON:g} s", f"{RewardWeights().safe_margin:g} m (`safe_margin`)"],
+        "Episode End": [f"{usv.deck_radius:g} m on `\"usv4\"`, {workboat.deck_radius:g} m on `\"workboat12\"`"]}
+    missing = [text for title, texts in expected.items() for text in texts if text not in weather[title]]
+    assert RewardWeights().tilt_penalty == 0 and "`RewardWeights().tilt_penalty` is 0" in weather["Rewards"]
+
+    judge = ContactJudge()
+    gear, policy, criteria = judge.gear, judge.policy, judge.criteria
+    contact = _flat(hook.markdown(hook.docstring_sections(ContactJudge.__doc__)[1]["Description"]))
+    expected = [f"next {criteria.duration:g} s", f"friction {gear.friction:g}", f"restitution {gear.restitution:g}",
+                f"{100 * policy.idle_fraction:g} % of the hover thrust over {policy.ramp_time:g} s",
+                f"more than {criteria.slide_limit:g} m", f"for {criteria.bounce_time:g} s",
+                f"the lowest {100 * criteria.bounce_height:g} cm above it", f"faster than {gear.hard_speed:g} m/s",
+                f"within {100 * criteria.settle_speed:g} cm/s and {criteria.settle_rate:g} rad/s",
+                f"for {1000 * criteria.settle_time:g} ms"]
+    assert policy.hold_down == 0 and gear.max_force == math.inf  # the docstring names no lock and no force limit
+    return missing + [text for text in expected if text not in contact]
 
 
 # --- the site ---------------------------------------------------------------------------------------
@@ -339,8 +411,9 @@ def test_mkdocs_build_strict_passes_with_a_page_per_id(tmp_path):
         env={**os.environ, "NO_MKDOCS_2_WARNING": "1", "OMP_NUM_THREADS": "1"},
     )
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-4000:]
-    assert {p.name for p in (site / "envs").iterdir() if p.is_dir()} == set(_registered())
-    for env_id in _registered():
+    ids = [*_registered(), *shiplanding_env.TIER_IDS]  # what a fresh interpreter registers: the mkdocs build's ids
+    assert {p.name for p in (site / "envs").iterdir() if p.is_dir()} == set(ids)
+    for env_id in ids:
         assert env_id in (site / "envs" / env_id / "index.html").read_text()
     assert (site / "guides" / "rl-libraries" / "index.html").is_file()
     assert not (DOCS / "envs").exists(), "the build must not write the generated pages into docs/"

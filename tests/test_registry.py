@@ -17,7 +17,8 @@ PHYSICAL_UNITS = "symmetric and normalized"
 
 
 def test_the_registry_holds_exactly_the_documented_ids():
-    assert IDS == sorted(shiplanding_env.ENV_IDS)
+    assert IDS == sorted([*shiplanding_env.ENV_IDS, *shiplanding_env.TIER_IDS])
+    assert not set(shiplanding_env.ENV_IDS) & set(shiplanding_env.TIER_IDS)
 
 
 @pytest.mark.parametrize("env_id", IDS)

@@ -242,10 +242,11 @@ def test_rl_zoo3_file_holds_every_id_with_the_shipped_configs_in_rl_zoo3_keys():
     paper = json.loads(DEFAULT_CONFIG.read_text())
     sensors = {**paper, **json.loads((DEFAULT_CONFIG.parent / "ppo_sensors.json").read_text())}
     hyperparams = yaml.safe_load(ZOO_FILE.read_text())
-    assert set(hyperparams) == set(shiplanding_env.ENV_IDS)
+    assert set(hyperparams) == set(shiplanding_env.ENV_IDS) | set(shiplanding_env.TIER_IDS)
     for env_id, entry in hyperparams.items():
         assert "env_kwargs" not in entry, env_id  # the id carries its world and action mode
-        assert _read_zoo(entry) == _zoo_keys(sensors if "Sensors" in env_id else paper), env_id
+        sensor_world = "Sensors" in env_id or env_id in shiplanding_env.TIER_IDS  # every tier is a sensor world
+        assert _read_zoo(entry) == _zoo_keys(sensors if sensor_world else paper), env_id
     # ppo.json trains ShipLanding-v0 with env_kwargs; the file's id is that env alone
     assert gym.spec("ShipLanding-Attitude-v0").kwargs == {**gym.spec(paper["env_id"]).kwargs, **paper["env_kwargs"]}
     assert gym.spec(sensors["env_id"]).kwargs["action_mode"] == "attitude"

@@ -9,21 +9,25 @@ As Gymnasium's ``docs/_scripts/gen_mds.py`` does for its environments, every pag
 action space (``ACTION_KEYS``) gets its sections, with the paragraph of its action mode. An id that
 changes the world is described by the *parts* of its world, read off the env that ``gymnasium.make(id)``
 builds (:func:`world_parts`), each by its own class docstring: the scenario sampler
-(``env.scenario_sampler``: sea, vessel, deck, start), the observation spec (its attribute docstring in
-``shiplanding_env.observation``) and the sensor model (``env.sensors``), the disturbance's parts
-(``env.disturbance``). A part's docstring may hold the page sections of :data:`WORLD_SECTIONS`
+(``env.scenario_sampler``: sea, vessel, deck, start; with the weather presets and the shipped hull it draws on,
+from their data), the observation spec (its attribute docstring in ``shiplanding_env.observation``) and the
+sensor model (``env.sensors``), the contact judge (``env.contact_judge``, where ``touchdown="contact"``), the
+disturbance's parts (``env.disturbance``). A part's docstring may hold the page sections of :data:`WORLD_SECTIONS`
 (``## Description``, ``## Starting State``, ``## Rewards``, ``## Episode End``), each about what that part
 does to the world:
 
 * Description: a heading per topic (sea, vessel and deck; what the agent observes; success; disturbance),
   each with the parts' ``## Description`` (or, without one, the docstring's first paragraph); success is
-  generated from the thresholds' fields and their attribute docstrings, and a named constant's docstring
-  (``ROLLING_DECK_THRESHOLDS``, ``SENSOR_WORLD_DISTURBANCE``) is quoted where the registered value is one.
+  the contact judge's Description where there is one, then generated from the thresholds' fields and their
+  attribute docstrings (which then give only ``threshold_success``), and a named constant's docstring
+  (``ROLLING_DECK_THRESHOLDS``, ``SENSOR_WORLD_DISTURBANCE``), or that of a registration
+  (``register_disturbance("weather-sensor-world", ...)``), is quoted where the registered value is one.
   ShipLanding-v0's Description follows, folded: the quadrotor, equations and integrator every id shares.
 * Starting State: the registered sampler's ``## Starting State`` (ShipLanding-v0's section where the
   sampler is its default), then the other parts'.
 * Rewards and Episode End: ShipLanding-v0's section, which every world shares (the same weights, the same
-  ways to end), then the parts' sections on what differs, and this id's success thresholds.
+  ways to end), then the parts' sections on what differs, and this id's success thresholds (and its own time
+  limit where it is not ShipLanding-v0's).
 
 So a new id made of documented parts needs no change here, and a new part documents itself in its
 docstring. The observation spec (``shiplanding_env.observation.OBSERVATIONS[name].markdown_table()``), the
@@ -47,14 +51,20 @@ from functools import cache
 import gymnasium as gym
 import numpy as np
 
+from shiplanding_env.hulls import Hull
+from shiplanding_env.tiers import TIER_LIST
+
 ENV_DIR = "envs"
 """Folder of the generated pages inside the site (``envs/<id>.md``)."""
 PREFIX = "ShipLanding"
 ACTION_KEYS = ("normalize_actions", "action_mode")
 """Registered arguments that pick the action space; every other one changes the world."""
-GUIDES = (  # (argument, value or None for any, guide page, title): the first match is the id's guide
-    ("observation", "sensors", "guides/sensors-wind-mismatch.md", "Sensors, wind and mismatch"),
-    ("scenario_sampler", "sea-states", "guides/real-seas.md", "Real seas"),
+TIER_SAMPLERS = tuple(tier.sampler_name for tier in TIER_LIST)
+"""The registered samplers of the benchmark tiers (``"tier-calm"``, ...): their ids' guide is the Benchmark page."""
+GUIDES = (  # (argument, its values or None for any, guide page, title): the first match is the id's guide
+    ("scenario_sampler", TIER_SAMPLERS, "benchmark.md", "ShipLanding Benchmark v1"),
+    ("observation", ("sensors",), "guides/sensors-wind-mismatch.md", "Sensors, wind and mismatch"),
+    ("scenario_sampler", ("sea-states",), "guides/real-seas.md", "Real seas"),
     (None, None, "guides/paper-world.md", "The paper's world"),
 )
 GENERATED_NOTE = (
@@ -212,7 +222,7 @@ WORLD_SECTIONS = ("Description", "Starting State", "Rewards", "Episode End")
 """The page sections a world part's class docstring may hold, headed ``## Title`` as in the env's docstring."""
 SEA, OBSERVES, SUCCESS, DISTURBANCE = "Sea, vessel and deck", "What the agent observes", "Success", "Disturbance"
 """The Description's headings of a world page, in order."""
-WORLD_ARGUMENTS = ("scenario_sampler", "observation", "sensors", "thresholds", "disturbance")
+WORLD_ARGUMENTS = ("scenario_sampler", "observation", "sensors", "thresholds", "touchdown", "disturbance")
 """The arguments whose parts the Description's headings show; any other registered world argument gets a line
 under "Other registered arguments"."""
 
@@ -239,9 +249,41 @@ def _shown(obj) -> str:
     return value(obj) if type(obj).__repr__ is not object.__repr__ else type(obj).__name__
 
 
+def _weather_part(sampler) -> Part | None:
+    """The weather a sampler draws from, where it has presets (``WeatherSampler.presets``): each preset's winds,
+    fetch and the wind seas they raise (``WeatherPreset.wind_sea_ranges``), and its swell."""
+    from shiplanding_env.weather import WeatherPreset
+
+    presets = getattr(sampler, "presets", None)
+    if not (isinstance(presets, tuple) and presets and all(isinstance(p, WeatherPreset) for p in presets)):
+        return None
+    lines = []
+    for preset in presets:
+        (hs_lo, hs_hi), (tp_lo, tp_hi) = preset.wind_sea_ranges()
+        limit = ("over the open ocean (fully developed)" if preset.fetch is None and preset.duration is None
+                 else " and ".join(([f"over a {preset.fetch / 1000:g} km fetch"] if preset.fetch is not None else [])
+                                   + ([f"after {preset.duration:g} s"] if preset.duration is not None else [])))
+        lo, hi = preset.u10_range
+        lines.append(f"{preset.name}: U10 {lo:.1f}-{hi:.1f} m/s {limit}, its wind sea Hs {hs_lo:.2f}-{hs_hi:.2f} m, "
+                     f"Tp {tp_lo:.1f}-{tp_hi:.1f} s")
+    text = "; ".join(lines) + "."
+    swell = getattr(sampler, "swell", None)
+    if swell is not None:
+        offset = getattr(sampler, "swell_offset", None)
+        heading = (f"at {math.degrees(offset[0]):g}-{math.degrees(offset[1]):g} deg to the wind" if offset
+                   else f"towards {math.degrees(swell.direction):g} deg from +x")
+        text += f" With a swell of Hs {swell.hs:g} m, Tp {swell.tp:g} s in every episode, travelling {heading}."
+    forces = getattr(sampler, "forces", None)
+    label = f"`forces={forces}`" if forces is not None else "the weather"
+    return Part(SEA, f"{label} (`shiplanding_env.weather.BEAUFORT`)", "WeatherPreset", text)
+
+
 def world_parts(env, kwargs: dict | None = None) -> list[Part]:
     """The documented parts of an unwrapped :class:`ShipLandingEnv`'s world, in the Description's order: the
-    scenario sampler, the observation spec and the sensor model (where there is one), the disturbance's parts.
+    scenario sampler, its weather (where it draws one) and its hull (where it has one of
+    ``shiplanding_env.hulls.HULLS``), the observation spec and
+    the sensor model (where there is one), the contact judge (where the touchdown is judged by its contact phase),
+    the disturbance's parts.
     ``kwargs``: the registered arguments, to name the sampler as registered."""
     sampler = env.scenario_sampler
     spec_attr, spec_doc = _spec_name(env.observation)
@@ -250,13 +292,27 @@ def world_parts(env, kwargs: dict | None = None) -> list[Part]:
     sampler_label = (f"`scenario_sampler=\"{registered}\"`" if isinstance(registered, str) else "`scenario_sampler`")
     sampler_label += ": " if "scenario_sampler" in kwargs else " (the default): "
     parts = [Part(SEA, f"{sampler_label}`{_shown(sampler)}`", type(sampler).__name__,
-                  inspect.getdoc(type(sampler)) or ""),
-             Part(OBSERVES, f"`observation=\"{env.observation}\"`: `shiplanding_env.observation.{spec_attr}`",
-                  spec_attr, spec_doc)]
+                  inspect.getdoc(type(sampler)) or "")]
+    weather = _weather_part(sampler)
+    if weather is not None:
+        parts.append(weather)
+    hull = getattr(sampler, "hull", None)
+    if isinstance(hull, Hull):  # the shipped hull the sampler puts the pad on: its entry of HULLS
+        parts.append(Part(SEA, f"`hull=\"{hull.name}\"` (`shiplanding_env.hulls.HULLS`): `{hull.hull_id}`", "Hull",
+                          f"{hull.description[0].upper()}{hull.description[1:]}; a deck disc of {hull.deck_radius:g} "
+                          f"m radius, the pad, {hull.pad_radius:g} m in radius, at its centre."))
+    parts.append(Part(OBSERVES, f"`observation=\"{env.observation}\"`: `shiplanding_env.observation.{spec_attr}`",
+                      spec_attr, spec_doc))
     if env.sensors is not None:
         parts.append(Part(OBSERVES, f"`sensors`: `{type(env.sensors).__name__}` (its levels under "
                                     "[Observation Space](#observation-space))", type(env.sensors).__name__,
                           inspect.getdoc(type(env.sensors)) or ""))
+    judge = getattr(env, "contact_judge", None)
+    if judge is not None:  # touchdown="contact" (or a ContactJudge): the contact phase decides success
+        registered = kwargs.get("touchdown")
+        label = f"`touchdown=\"{registered}\"`" if isinstance(registered, str) else "`touchdown`"
+        parts.append(Part(SUCCESS, f"{label}: `{value(judge)}`", type(judge).__name__,
+                          inspect.getdoc(type(judge)) or ""))
     if env.disturbance is not None:
         parts += [Part(DISTURBANCE, f"`{value(p)}`", type(p).__name__, inspect.getdoc(type(p)) or "")
                   for p in getattr(env.disturbance, "parts", (env.disturbance,))]
@@ -280,15 +336,39 @@ def _constant_doc(v) -> tuple[str, str] | None:
     return None
 
 
-def _success(thresholds, registered: bool) -> list[str]:
-    """The Description's success paragraph: the thresholds' fields with their values and meanings."""
+def _registration_doc(function: str, name: str) -> str | None:
+    """The docstring of ``function("name", ...)`` in ``shiplanding_env`` (the string right after the call, as
+    ``register_disturbance("weather-sensor-world", ...)`` has), if there is one."""
+    import shiplanding_env
+
+    body = ast.parse(inspect.getsource(shiplanding_env)).body
+    for node, after in zip(body, body[1:]):
+        call = node.value if isinstance(node, ast.Expr) else None
+        if (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == function
+                and call.args and isinstance(call.args[0], ast.Constant) and call.args[0].value == name
+                and isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant)
+                and isinstance(after.value.value, str)):
+            return inspect.cleandoc(after.value.value)
+    return None
+
+
+def _success(thresholds, registered: bool, judges: list[Part] = ()) -> list[str]:
+    """The Description's success paragraphs: the contact judge's Description where the touchdown is judged by its
+    contact phase (``judges``), then the thresholds' fields with their values and meanings."""
     from shiplanding_env.landing import SuccessThresholds
 
     named = _constant_doc(thresholds)
     head = ("`thresholds` = " + (f"`{named[0]}`" if named else f"`{value(thresholds)}`") if registered
             else "`thresholds`: the default `SuccessThresholds()`")
-    out = [f"{head}. {_first_paragraph(SuccessThresholds.__doc__)}" + (f" {markdown(named[1])}" if named else ""),
-           ""]
+    out = []
+    for judge in judges:
+        out += [f"{judge.label}. {markdown(judge.description())}", ""]
+    if judges:  # the thresholds' verdict is kept, as threshold_success, and decides nothing
+        out += [f"{head}: with the contact phase judging the touchdown, these limits on the state at first contact "
+                "give only `threshold_success` in `info[\"landing\"]`, not `success`.", ""]
+    else:
+        out += [f"{head}. {_first_paragraph(SuccessThresholds.__doc__)}" + (f" {markdown(named[1])}" if named else ""),
+                ""]
     docs = attribute_docs(SuccessThresholds)
     for f in dataclasses.fields(thresholds):
         out.append(f"* `{f.name}`: {_threshold_value(f.name, getattr(thresholds, f.name))}. "
@@ -322,7 +402,8 @@ def _description(env, kwargs: dict, world: dict, guide: tuple[str, str], v0_desc
             briefing = _first_paragraph(Briefing.privileged.__doc__)
             out += [("The readings are the true values, without noise or latency. " if exact else "")
                     + f"Controllers are briefed with `Briefing.privileged`: {briefing}", ""]
-    out += [f"### {SUCCESS}", "", *_success(env.thresholds, "thresholds" in kwargs),
+    out += [f"### {SUCCESS}", "", *_success(env.thresholds, "thresholds" in kwargs,
+                                            [p for p in parts if p.topic == SUCCESS]),
             "", "The table is under [Episode End](#episode-end).", ""]
     out += [f"### {DISTURBANCE}", ""]
     if env.disturbance is None:
@@ -331,8 +412,10 @@ def _description(env, kwargs: dict, world: dict, guide: tuple[str, str], v0_desc
     else:
         name = kwargs.get("disturbance")
         named = _constant_doc(name) if isinstance(name, str) else None
+        registration = _registration_doc("register_disturbance", name) if isinstance(name, str) else None
         head = f"`disturbance=\"{name}\"`" if isinstance(name, str) else "`disturbance`"
         out += [f"{head}" + (f" (`{named[0]}`): {markdown(named[1])}" if named
+                             else f": {markdown(registration)}" if registration
                              else f": {markdown(_first_paragraph(type(env.disturbance).__doc__))}"), ""]
         out += [f"* {part.label}: {markdown(part.description())}".replace("\n", "\n  ")
                 for part in parts if part.topic == DISTURBANCE]
@@ -415,7 +498,7 @@ def _world(world: dict) -> str | None:
 
 def _guide(kwargs: dict) -> tuple[str, str]:
     for key, wanted, page, title in GUIDES:
-        if key is None or kwargs.get(key) == wanted:
+        if key is None or kwargs.get(key) in wanted:
             return page, title
     raise AssertionError("GUIDES ends with a catch-all")
 
@@ -526,11 +609,20 @@ def env_page(env_id: str) -> str:
     if world:
         out += [f"{shared}:", ""]
     out += [markdown(sections["Episode End"]), ""]
+    v0_steps = gym.spec(f"{PREFIX}-v0").max_episode_steps
+    if spec.max_episode_steps != v0_steps:
+        steps = spec.max_episode_steps
+        out += [f"This id is truncated after its own `max_episode_steps`: {steps} steps = "
+                f"{steps * unwrapped.control_period:g} s, not ShipLanding-v0's {v0_steps}.", ""]
     notes = _notes(unwrapped, "Episode End") if world else []
     if notes:
         out += ["In this world, from the docstrings of its parts:", "", *notes]
-    out += ["Success thresholds of this id" + (" (registered; the list above states ShipLanding-v0's):"
-                                               if "thresholds" in kwargs else ":"), "", _thresholds(thresholds), ""]
+    registered_note = " (registered; the list above states ShipLanding-v0's)" if "thresholds" in kwargs else ""
+    if getattr(unwrapped, "contact_judge", None) is not None:
+        out += [f"Thresholds of this id{registered_note}; they give only `threshold_success`, as `success` is the "
+                "contact phase's (`held` on the pad):", "", _thresholds(thresholds), ""]
+    else:
+        out += [f"Success thresholds of this id{registered_note}:", "", _thresholds(thresholds), ""]
 
     disturbance = unwrapped.disturbance
     if disturbance is not None:

@@ -1,4 +1,4 @@
-# rl-zoo3 (2.9.x) hyperparameters for PPO on every registered ShipLanding id, in rl-zoo3's keys:
+# rl-zoo3 (2.9.x) hyperparameters for PPO on every registered ShipLanding id (the tiers at the end), in rl-zoo3's keys:
 # train/ppo.json's for the paper and sea-state ids, train/ppo_sensors.json's for the Sensors ids
 # (tests/test_rl_tooling.py holds them equal). Use with
 #   python -m rl_zoo3.train --algo ppo --env ShipLanding-Attitude-v0 --gym-packages shiplanding_env -conf <this file>
@@ -40,3 +40,16 @@ ShipLanding-SeaState-Sensors-Attitude-v0: &sensors
 ShipLanding-Sensors-v0: *sensors
 ShipLanding-Sensors-Attitude-v0: *sensors
 ShipLanding-SeaState-Sensors-v0: *sensors
+# The benchmark tiers (shiplanding_env.TIERS, docs/benchmark.md): sensor worlds, the sensor agent's hyperparameters.
+ShipLanding-Calm-v1: *sensors
+ShipLanding-Calm-Normalized-v1: *sensors
+ShipLanding-Calm-Attitude-v1: *sensors
+ShipLanding-Moderate-v1: *sensors
+ShipLanding-Moderate-Normalized-v1: *sensors
+ShipLanding-Moderate-Attitude-v1: *sensors
+ShipLanding-Rough-v1: *sensors
+ShipLanding-Rough-Normalized-v1: *sensors
+ShipLanding-Rough-Attitude-v1: *sensors
+ShipLanding-Severe-v1: *sensors
+ShipLanding-Severe-Normalized-v1: *sensors
+ShipLanding-Severe-Attitude-v1: *sensors
