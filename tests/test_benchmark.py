@@ -95,7 +95,8 @@ def _row(controller, success, time=10.0, heave_rate=0.1, tilt_rate=0.05, outcome
 
 def test_the_score_success_quiescence_and_outcomes_follow_their_definitions():
     rows = [_row("a", True, time=0.0), _row("a", True, time=60.0, heave_rate=-0.3),
-            _row("a", False, outcome="slid", tilt_rate=0.2), _row("a", False, touched=False, outcome="", reason="water")]
+            _row("a", False, outcome="slid", tilt_rate=0.2),
+            _row("a", False, touched=False, outcome="", reason="water")]
     entry = benchmark.controller_entry("a", rows)
     assert entry["score"] == pytest.approx(100.0 * (1.0 + 0.5) / 4)
     assert entry["successes"] == 2 and entry["success_rate"] == 0.5
