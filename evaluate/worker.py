@@ -114,11 +114,17 @@ def _alive(pid: int) -> bool:
 
 
 def worker_init(parent_pid: int | None = None) -> None:
-    """Prepare a worker process, of any backend or of a training sweep: one torch thread; with ``parent_pid``
-    (a process of our own), gone when that process dies and with interrupts caught."""
+    """Prepare a worker process, of any backend or of a training sweep: one torch thread and one BLAS thread;
+    with ``parent_pid`` (a process of our own), gone when that process dies and with interrupts caught.
+
+    One BLAS thread (threadpoolctl) because OpenBLAS sums a product in another order on more threads: the robust
+    NMPC's episodes came out 1e-9 apart between the process backend (two BLAS threads) and Ray's workers (whose
+    OMP_NUM_THREADS is 1), so that the same seed did not give the same row on both."""
     import torch  # here, not at import: the driver of a Ray run never needs it
+    from threadpoolctl import threadpool_limits
 
     torch.set_num_threads(1)
+    threadpool_limits(limits=1, user_api="blas")
     if parent_pid is not None:
         _exit_with_parent(parent_pid)
         catch_interrupts()

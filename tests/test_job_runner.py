@@ -78,16 +78,22 @@ def test_in_this_process_runs_each_job_when_submitted_with_one_torch_thread():
         list(as_finished(InThisProcess(fails), range(3), 1))
 
 
-def _threads(job: int) -> tuple[int, int]:
+def _threads(job: int) -> tuple[int, int, list[int]]:
+    import numpy as np
     import torch
+    from threadpoolctl import threadpool_info
 
-    return job, torch.get_num_threads()
+    np.ones((64, 64)) @ np.ones((64, 64))  # BLAS loaded and used
+    return job, torch.get_num_threads(), [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
 
 
-def test_a_process_pool_returns_every_result_from_workers_with_one_torch_thread():
+def test_a_process_pool_returns_every_result_from_workers_with_one_torch_and_one_blas_thread():
+    """One BLAS thread in every worker: with two, OpenBLAS's sums come out in another order and the robust NMPC's
+    episodes differed at 1e-9 from Ray's workers, whose OMP_NUM_THREADS is 1."""
     with ProcessPool(_threads, 2) as pool:
         results = sorted(future.result() for _, future in as_finished(pool, range(6), 4))
-    assert results == [(i, 1) for i in range(6)]
+    assert [r[:2] for r in results] == [(i, 1) for i in range(6)]
+    assert all(r[2] and set(r[2]) == {1} for r in results), results
 
 
 def _write_or_fail(job: tuple[str, str], parent_pid: int) -> None:
