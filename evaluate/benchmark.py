@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from shiplanding import controllers
-from shiplanding.evaluate import plan
+from shiplanding.evaluate import plan, run_folder
 from shiplanding.evaluate.files import WriteError, write_atomically
 from shiplanding.evaluate.flags import MAX_EPISODES, MAX_JOBS, MAX_SEED, Refused, bounded_int
 from shiplanding.evaluate.runner import read_rows
@@ -221,7 +221,12 @@ def main(argv=None) -> int:
             backend = plan.check_backend(args.backend, args.jobs, args.address)
         except Refused as err:
             parser.error(str(err))
-        for tier in tiers:  # before any work: a tier a controller cannot fly is refused
+        for tier in tiers:  # before any work: a folder that holds another run, a tier a controller cannot fly
+            try:
+                run_folder.precheck(args.out / tier, args.resume, tier_cell(tier, names, args.episodes,
+                                                                            args.seed).flags())
+            except Refused as err:
+                parser.error(str(err))
             for name in names:
                 reason = plan.why_not(name, TIER_BY_NAME[tier].sampler_name, TIER_BY_NAME[tier].sampler_name)
                 if reason is not None:

@@ -32,6 +32,14 @@ def claim(out: Path, resume: bool, flags: dict) -> output_lock.FolderLock:
     return output_lock.claim(out, "run.json", "shiplanding-evaluate", "run", resume, check, Refused)
 
 
+def precheck(out: Path, resume: bool, flags: dict) -> None:
+    """:class:`Refused` now, before any work, where ``out`` holds another run or a run that needs ``resume``
+    (a command that runs several cells checks each folder before the first starts; :func:`claim` checks again
+    under the lock)."""
+    if out.is_dir():
+        _check_run_file(out, resume, flags)
+
+
 def _check_run_file(out: Path, resume: bool, flags: dict) -> None:
     """Under the lock: an earlier run's folder only with ``resume`` and its flags; its episodes.csv lists each
     episode once (a file that two unlocked runs wrote into would be counted twice)."""

@@ -128,6 +128,22 @@ def test_bad_flags_are_refused_before_any_work(tmp_path, capsys, argv, named):
     assert not (tmp_path / "b").exists()
 
 
+def test_a_tier_folder_of_another_run_is_refused_before_any_tier_runs(tmp_path, capsys):
+    """The rough tier's folder holds a run of other flags: refused at once, so the calm tier (run first) is not
+    started either."""
+    rough = tmp_path / "rough"
+    rough.mkdir()
+    (rough / "run.json").write_text(json.dumps({"controllers": ["robust-nmpc"], "suite": "tier-rough",
+                                                "condition": "tier-rough", "episodes": 5, "seed": 1}))
+    argv = ["--tiers", "calm,rough", "--controllers", "robust-nmpc", "--episodes", "2", "--out", str(tmp_path)]
+    for extra in ([], ["--resume"]):
+        with pytest.raises(SystemExit) as raised:
+            benchmark.main([*argv, *extra])
+        assert raised.value.code == 2
+        assert str(rough) in capsys.readouterr().err
+    assert not (tmp_path / "calm").exists()
+
+
 def test_report_only_needs_a_run_there(tmp_path, capsys):
     with pytest.raises(SystemExit):
         benchmark.main(["--tiers", "calm", "--report-only", "--out", str(tmp_path)])
