@@ -195,6 +195,27 @@ def _snippet(name: str) -> tuple[int, str]:
     return text.count("\n", 0, match.start(1)), match.group(1)
 
 
+def test_own_controller_snippet_puts_a_registered_controller_on_the_leaderboard(monkeypatch, tmp_path):
+    """The page's snippet, on two calm episodes of its controller alone, in this process (--jobs 1)."""
+    from shiplanding import controllers
+
+    line, code = _snippet("own_controller")
+    code, count = re.subn(r"^EPISODES = .*$", "EPISODES = 2", code, flags=re.M)
+    assert count == 1
+    code, count = re.subn(r'"level-hover,robust-nmpc"', '"level-hover", "--tiers", "calm", "--jobs", "1", '
+                                                        '"--no-progress"', code)
+    assert count == 1
+    monkeypatch.chdir(tmp_path)
+    try:
+        exec(compile("\n" * line + code, str(PAGE), "exec"), {})
+        board = json.loads((tmp_path / "results" / "mine" / "leaderboard.json").read_text())
+    finally:
+        controllers.base._REGISTRY.pop("level-hover", None)
+    (entry,) = board["tiers"][0]["controllers"]
+    assert entry["controller"] == "level-hover" and entry["episodes"] == 2 and entry["successes"] == 0
+    assert entry["score"] == 0.0 and board["seed_role"] == "report"
+
+
 def test_sb3_snippet_trains_on_a_tier_id(monkeypatch, tmp_path):
     line, code = _snippet("sb3")
     code, count = re.subn(r"^TOTAL_TIMESTEPS = .*$", "TOTAL_TIMESTEPS = 256", code, flags=re.M)
