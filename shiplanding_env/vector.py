@@ -73,6 +73,25 @@ def _checked_seed(seed, expected: str) -> int:
     return int(seed)
 
 
+class _ScenarioForReset:
+    """The scenario of sub-env ``index`` as a disturbance's ``reset`` sees it: the weather straight from the
+    episode's draws (``sampler.weather(u)``, the function the sampler's scenario takes it from), anything else from
+    the whole :class:`Scenario`, built only when it is asked for. :class:`~shiplanding_env.wind.WeatherWind`, the
+    benchmark tiers' wind, reads only the weather, so a vector reset of a weather world builds no Scenario per env
+    (it was half of the tiers' step time at N = 256)."""
+
+    def __init__(self, env: ShipLandingVectorEnv, index: int) -> None:
+        self._env, self._index = env, index
+
+    @property
+    def weather(self):
+        env = self._env
+        return env.sampler.weather(env._queue[4][self._index].tolist())
+
+    def __getattr__(self, name: str):
+        return getattr(self._env.scenario(self._index), name)
+
+
 class ShipLandingVectorEnv(VectorEnv):
     """N ShipLanding-v0 episodes stepped together by compiled code (parallel over envs).
 
@@ -203,8 +222,10 @@ class ShipLandingVectorEnv(VectorEnv):
             for i in indices:
                 self._scenarios[i] = self._next_scenarios[i]
         if self.disturbance is not None:
+            lazy = self._uniform and callable(getattr(self.sampler, "weather", None))
             for i in indices:
-                self.disturbance.reset(int(i), self._noise_rngs[i], self.scenario(int(i)))
+                scenario = _ScenarioForReset(self, int(i)) if lazy else self.scenario(int(i))
+                self.disturbance.reset(int(i), self._noise_rngs[i], scenario)
                 self._worlds[i, AIRFRAME_SLOTS] = airframe_deviations(self.disturbance, int(i))
         cursors = self._queue[3]
         used_up = indices[cursors[indices] >= self._queue[0].shape[1]]

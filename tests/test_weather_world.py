@@ -430,3 +430,24 @@ def test_weather_page_examples_run():
     namespace: dict = {}
     for code in blocks:
         exec(compile(code, str(DOC), "exec"), namespace)
+
+
+def test_a_vector_reset_gives_the_wind_its_weather_without_building_a_scenario_per_env():
+    """The native vector env hands WeatherWind's reset the episode's weather from its draws (the sampler's own
+    ``weather(u)``): equal to the whole Scenario's, no Scenario built at reset, and anything else a disturbance
+    asks of it comes from the whole one."""
+    from shiplanding_env.vector import _ScenarioForReset
+
+    env = gym.make_vec("ShipLanding-Calm-Attitude-v1", num_envs=3, vectorization_mode="vector_entry_point")
+    env.reset(seed=5)
+    assert all(s is None for s in env._scenarios)
+    for i in range(3):
+        view = _ScenarioForReset(env, i)
+        assert view.weather == env.scenario(i).weather and view.vessel == env.scenario(i).vessel
+        single = gym.make("ShipLanding-Calm-Attitude-v1")
+        single.reset(seed=5 + i)  # the vector env's row i: seed 5 + i
+        assert single.unwrapped.scenario.weather == view.weather
+        np.testing.assert_array_equal(env.disturbance.parts[0].mean_wind(i),
+                                      single.unwrapped.disturbance.parts[0].mean_wind(0))
+        single.close()
+    env.close()
