@@ -521,8 +521,8 @@ class WeatherSampler(SeaStateSampler):
       ``"wave_slope"``) and ``hull`` (``"usv4"``, the default, or ``"workboat12"``:
       :data:`shiplanding_env.hulls.HULLS`) as :class:`SeaStateSampler`'s; ``vessel_speed``: a number or
       ``(low, high)`` in [0, 10] m/s (default (0, 1), the sea-state suites'); ``start_distance``: a number or
-      ``(low, high)`` in [0.5, 30] m, the quadrotor's horizontal distance from the vessel at the start (default
-      (2, 4), the sea-state suites').
+      ``(low, high)`` in [0.5, 15] m (well inside the env's 20 m arena), the quadrotor's horizontal distance from
+      the vessel at the start (default (2, 4), the sea-state suites').
 
     Per episode: the force, then ``U10 ~ U(force's range)`` and the wind direction ``~ U(-pi, pi)``
     (:meth:`WeatherPreset.sample <shiplanding_env.weather.WeatherPreset.sample>`), the swell's direction;
@@ -665,8 +665,9 @@ class WeatherSampler(SeaStateSampler):
         self.presets = tuple(presets)
         self.vessel_speed = _speed_range(vessel_speed)
         self.start_distance = _number_pair("start_distance", start_distance,
-                                           "a number or (low, high) in m with 0.5 <= low <= high <= 30",
-                                           lambda low, high: 0.5 <= low <= high <= 30.0)
+                                           "a number or (low, high) in m with 0.5 <= low <= high <= 15 (the "
+                                           "episode ends 20 m from the vessel)",
+                                           lambda low, high: 0.5 <= low <= high <= 15.0)
         self.draws = 12 + 3 * components
 
     def _check_draws(self, weather, preset) -> None:

@@ -148,7 +148,7 @@ def test_an_unknown_hull_raises_naming_it(bad):
             make()
 
 
-@pytest.mark.parametrize("bad", [0.2, (5.0, 2.0), (1.0, 40.0), "far", (math.nan, 3.0), True])
+@pytest.mark.parametrize("bad", [0.2, (5.0, 2.0), (1.0, 16.0), "far", (math.nan, 3.0), True])
 def test_a_start_distance_out_of_range_raises_naming_it(bad):
     with pytest.raises(ValueError, match=r"WeatherSampler.start_distance must be a number or \(low, high\) in m"):
         WeatherSampler(start_distance=bad)
