@@ -95,7 +95,7 @@ TIER_LIST = (
              "should clear."),
     Tier("moderate", forces=(4, 5), fetch=10_000.0, hull="usv4", start_distance=(2.0, 6.0),
          why="Beaufort 4-5 (U10 5.5-10.7 m/s) in coastal waters (10 km fetch): the short wind sea (Tp 1.8-2.3 s) "
-             "rolls and pitches the 4 m USV fast and the wind makes the quadrotor lean 4-14 deg, so its touchdowns "
+             "rolls and pitches the 4 m USV fast and the wind makes the quadrotor lean 4-13 deg, so its touchdowns "
              "meet a tilting deck at a tilt of their own."),
     Tier("rough", forces=(6,), fetch=10_000.0, hull="workboat12", start_distance=(5.0, 15.0),
          why="Beaufort 6 (strong breeze, U10 10.8-13.8 m/s) in coastal waters on the 12 m workboat (a 4 m hull is "

@@ -169,6 +169,7 @@ def test_the_command_runs_a_tier_and_writes_a_v1_leaderboard(tmp_path):
     (tier,) = board["tiers"]
     assert (tier["tier"], tier["id"], tier["suite"], tier["condition"]) == ("calm", "ShipLanding-Calm-v1",
                                                                             "tier-calm", "tier-calm")
+    assert tier["run_command"] == board["command"] == "shiplanding-benchmark " + " ".join(argv)
     (entry,) = tier["controllers"]
     assert set(entry) == {"controller", "episodes", "successes", "success_rate", "success_ci95", "score",
                           "touchdowns", "quiescent_touchdown_rate", "median_impact_speed", "median_time_to_land",
@@ -183,6 +184,7 @@ def test_the_command_runs_a_tier_and_writes_a_v1_leaderboard(tmp_path):
     assert benchmark.main(["--tiers", "calm", "--report-only", "--out", str(out)]) == 0
     again = json.loads((out / "leaderboard.json").read_text())
     assert again["tiers"] == board["tiers"] and (out / "calm" / "episodes.csv").read_bytes() == rows
+    assert again["command"].endswith("--report-only --out " + str(out))  # wrote it; run_command ran the episodes
 
 
 # --- training on a tier id with the id alone -------------------------------------------------------
