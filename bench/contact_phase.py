@@ -25,6 +25,7 @@ import gymnasium as gym
 import numpy as np
 
 import shiplanding_env  # noqa: F401
+from bench import integers
 from shiplanding_env.env import MAX_TILT_COMMAND
 from shiplanding_env.params import GRAVITY
 from shiplanding_env.samplers import SeaStateSampler
@@ -114,12 +115,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--steps", type=int, default=300)
     args = parser.parse_args()
-    try:
-        sizes = tuple(int(s) for s in args.sizes.split(","))
-    except ValueError:
-        parser.error(f"--sizes must be comma-separated integers, got {args.sizes!r}")
-    if not sizes or any(not 1 <= s <= 65536 for s in sizes):
-        parser.error(f"--sizes must be integers in [1, 65536], got {args.sizes!r}")
+    sizes = integers(parser, "--sizes", args.sizes, 1, 65536)
     if not 1 <= args.rounds <= 100 or not 10 <= args.steps <= 10**6:
         parser.error(f"--rounds must be in [1, 100] and --steps in [10, 1e6], got {args.rounds}, {args.steps}")
     print(f"{ENV_ID}, SeaStateSampler(deck='rao6'), descending onto the pad, native vector env "

@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import shiplanding_env
+from bench import integers
 from shiplanding.evaluate.flags import bounded_int
 
 BASELINE = "ShipLanding-Attitude-v0"
@@ -92,7 +93,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=bounded_int(1, 100), default=3)
     parser.add_argument("--seconds", type=float, default=0.5, help="length of a timed block (default: %(default)s)")
     args = parser.parse_args()
-    sizes = tuple(int(s) for s in args.sizes.split(",") if s.strip())
+    sizes = integers(parser, "--sizes", args.sizes, 1, 65536)
     ids = [i.strip() for i in args.ids.split(",")] if args.ids else None
     results = run(ids, sizes, args.rounds, args.seconds)
     columns = ["single", *(f"N={n}" for n in sizes)]

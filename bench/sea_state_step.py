@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 import shiplanding_env  # noqa: F401
+from bench import integers
 from bench.env_step import time_steps
 from shiplanding.evaluate.flags import bounded_int
 from shiplanding_env.params import GRAVITY, QuadrotorParams
@@ -98,12 +99,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=bounded_int(1, 100), default=3)
     parser.add_argument("--vector", type=bounded_int(0, 65536), default=1024, help="vector env size (0: skip)")
     args = parser.parse_args()
-    try:
-        components = tuple(int(c) for c in args.components.split(","))
-    except ValueError:
-        parser.error(f"--components must be comma-separated integers, got {args.components!r}")
-    if not components or any(not 1 <= c <= 1024 for c in components):
-        parser.error(f"--components must be integers in [1, 1024], got {args.components!r}")
+    components = integers(parser, "--components", args.components, 1, 1024)
     results = run(components, args.steps, args.repeats, args.vector)
     print(f"{ENV_ID}, hovering (median of {args.repeats} runs)")
     for m in components:

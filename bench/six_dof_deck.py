@@ -21,6 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 import shiplanding_env  # noqa: F401
+from bench import integers
 from shiplanding.evaluate.flags import bounded_int
 from shiplanding_env import sea_state_reset as fast
 from shiplanding_env.samplers import SeaStateSampler
@@ -82,12 +83,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=bounded_int(1, 100), default=7)
     parser.add_argument("--steps", type=bounded_int(10, 10**6), default=300)
     args = parser.parse_args()
-    try:
-        sizes = tuple(int(s) for s in args.sizes.split(","))
-    except ValueError:
-        parser.error(f"--sizes must be comma-separated integers, got {args.sizes!r}")
-    if not sizes or any(not 1 <= s <= 65536 for s in sizes):
-        parser.error(f"--sizes must be integers in [1, 65536], got {args.sizes!r}")
+    sizes = integers(parser, "--sizes", args.sizes, 1, 65536)
     print(f"{ENV_ID}, hovering, native vector env (median of {args.rounds} alternating rounds)")
     for n, r in run(sizes, args.rounds, args.steps).items():
         print(f"  N={n:<5} three-dof deck {r['three_dof_steps_per_s']:>10,.0f}   six-dof deck "

@@ -141,27 +141,19 @@ def id_world(env_id: str, env_kwargs: dict | None = None) -> dict:
     return {**ENV_IDS.get(env_id, TIER_IDS.get(env_id, {})), **(env_kwargs or {})}
 
 
-for _env_id, _env_kwargs in ENV_IDS.items():
-    if _env_id not in registry:
-        register(
-            id=_env_id,
-            entry_point="shiplanding_env.env:ShipLandingEnv",
-            vector_entry_point="shiplanding_env.vector:ShipLandingVectorEnv",
-            max_episode_steps=MAX_EPISODE_STEPS,
-            kwargs=dict(_env_kwargs),
-        )
-for _env_id, _env_kwargs in TIER_IDS.items():
-    if _env_id not in registry:
-        register(
-            id=_env_id,
-            entry_point="shiplanding_env.env:ShipLandingEnv",
-            vector_entry_point="shiplanding_env.vector:ShipLandingVectorEnv",
-            max_episode_steps=TIER_EPISODE_STEPS,
-            kwargs=dict(_env_kwargs),
-        )
+for _ids, _steps in ((ENV_IDS, MAX_EPISODE_STEPS), (TIER_IDS, TIER_EPISODE_STEPS)):
+    for _env_id, _env_kwargs in _ids.items():
+        if _env_id not in registry:
+            register(
+                id=_env_id,
+                entry_point="shiplanding_env.env:ShipLandingEnv",
+                vector_entry_point="shiplanding_env.vector:ShipLandingVectorEnv",
+                max_episode_steps=_steps,
+                kwargs=dict(_env_kwargs),
+            )
 for _tier in TIER_LIST:
     register_sampler(_tier.sampler_name, _tier.sampler)
-del _env_id, _env_kwargs, _tier
+del _ids, _steps, _env_id, _env_kwargs, _tier
 
 
 def __getattr__(name):

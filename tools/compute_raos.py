@@ -115,28 +115,17 @@ def mass_box_height(hull: dict) -> float:
     return 2.0 * hull["draft"]
 
 
-MASS_BOX_HEIGHT = mass_box_height(HULL)
-
 DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-RESOLUTIONS = HULL["resolutions"]
-"""The USV's meshes (``tests/test_rao.py`` re-solves a point of its table on the production one)."""
 LID_Z = -0.01
 """Lid for irregular-frequency removal, 1 cm below the free surface (a lid at z = 0 agrees within 0.3 %)."""
 ROLL_DAMPING_FRACTION = 0.05
 """Viscous roll damping, fraction of critical; potential flow gives about 0.055 more at the roll resonance."""
-DIRECTIONS_DEG = np.arange(0.0, 360.0, HULL["direction_step_deg"])
-"""The USV's grid of relative wave directions; another hull's: :func:`directions_deg`."""
-
-
 def directions_deg(hull: dict = HULL) -> np.ndarray:
     """The hull's grid of relative wave directions, deg: every ``direction_step_deg`` from 0."""
     return np.arange(0.0, 360.0, hull["direction_step_deg"])
 
 
-CHECK_OMEGAS = HULL["check_omegas"]
-"""Frequencies (rad/s) of the USV's mesh-convergence check; its coarse mesh is valid up to about 6.6 rad/s."""
 CHECK_DIRECTIONS_DEG = (0.0, 45.0, 90.0, 135.0, 180.0)
-DEFAULT_OUTPUT = Path(HULL["output"])
 
 
 def omega_grid(hull: dict = HULL) -> np.ndarray:
