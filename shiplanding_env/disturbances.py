@@ -12,6 +12,13 @@ same per-env generator, so a seeded episode is the same in both:
 * ``airframe(index)`` after ``reset``: the episode's airframe as relative deviations from the nominal
   quadrotor (mass, inertia, thrust and yaw-torque coefficients) and the rotors' time constant, or
   ``None`` (nominal). The simulator flies that airframe; controllers are still told the nominal one.
+* ``wind_slots(index)`` after ``reset``: the episode's wind as the world's ``WIND_SLOTS`` (a mean wind,
+  Dryden gusts and the airframe's drag areas, :mod:`shiplanding_env.wind`), or ``None`` (no wind). The
+  compiled step blows it: its drag is added to the wrench with no Python call.
+
+A hook a disturbance does not override is not called per step: the envs ask :meth:`Disturbance.per_step`
+which of ``action``, ``wrench`` and ``observation`` to call, so a world whose disturbances are all compiled
+(wind, gusts, airframe; the sensors' noise is the observation's own) steps with no Python per env.
 
 ``rng`` is a generator of its own, spawned from the env's seed (``seed_sequence.spawn``), so
 drawing disturbances never shifts the scenario stream. ShipLanding-v0 has none.
@@ -25,6 +32,10 @@ import numbers
 import numpy as np
 
 from shiplanding_env.dynamics import WRENCH_SIZE
+from shiplanding_env.world import WIND_SLOTS
+
+WIND_SIZE = WIND_SLOTS.stop - WIND_SLOTS.start
+"""Floats of a wind's world slots (:data:`shiplanding_env.world.WIND_SLOTS`)."""
 
 
 class Disturbance:
@@ -44,6 +55,17 @@ class Disturbance:
 
     def airframe(self, index: int) -> tuple[float, float, float, float, float] | None:
         return None
+
+    def wind_slots(self, index: int) -> np.ndarray | None:
+        return None
+
+    def per_step(self) -> frozenset:
+        """The per-step hooks (of :data:`PER_STEP_HOOKS`) the envs must call: those this class overrides."""
+        return frozenset(h for h in PER_STEP_HOOKS if getattr(type(self), h) is not getattr(Disturbance, h))
+
+
+PER_STEP_HOOKS = ("action", "wrench", "observation")
+"""The hooks called per env and step, in Python; one a disturbance leaves as :class:`Disturbance`'s is skipped."""
 
 
 MAX_FORCE = 1000.0
@@ -129,11 +151,22 @@ class Disturbances(Disturbance):
 
     def airframe(self, index):
         """The one part's airframe that is not nominal (two parts that both change it are refused at reset)."""
-        found = [a for a in (p.airframe(index) for p in self.parts) if a is not None]
+        return self._only("airframe", index, "AirframeMismatch")
+
+    def wind_slots(self, index):
+        """The one part's wind (two parts that both blow one are refused at reset)."""
+        return self._only("wind_slots", index, "wind")
+
+    def _only(self, hook: str, index: int, what: str):
+        found = [a for a in (getattr(p, hook)(index) for p in self.parts) if a is not None]
         if len(found) > 1:
-            raise ValueError("Disturbances: more than one part sets the airframe; combine them into one "
-                             "AirframeMismatch")
+            raise ValueError(f"Disturbances: more than one part sets the {hook.replace('_slots', '')}; combine "
+                             f"them into one {what}")
         return found[0] if found else None
+
+    def per_step(self) -> frozenset:
+        """The hooks any part needs per step."""
+        return frozenset().union(*(p.per_step() for p in self.parts))
 
 
 AIRFRAME_DEVIATIONS = ("mass", "inertia", "thrust", "torque")
@@ -222,6 +255,18 @@ def airframe_deviations(disturbance: Disturbance, index: int) -> np.ndarray:
     return values
 
 
+def wind_slot_values(disturbance: Disturbance, index: int) -> np.ndarray:
+    """The world's wind slots for env ``index`` (zeros: no wind), checked to be finite and of the right size."""
+    slots = disturbance.wind_slots(index)
+    if slots is None:
+        return np.zeros(WIND_SIZE)
+    values = np.asarray(slots, dtype=np.float64)
+    if values.shape != (WIND_SIZE,) or not np.isfinite(values).all():
+        raise ValueError(f"{disturbance!r}.wind_slots() must give {WIND_SIZE} finite numbers (world.WIND_SLOTS), "
+                         f"got {slots!r}")
+    return values
+
+
 def disturbed_observation(disturbance: Disturbance, index: int, obs: np.ndarray, low: np.ndarray,
                           high: np.ndarray) -> np.ndarray:
     """Env ``index``'s observation ``obs`` through ``disturbance.observation``, clipped to ``[low, high]`` as the
@@ -265,6 +310,7 @@ def disturbance_rng(env_rng: np.random.Generator) -> np.random.Generator:
 
 
 __all__ = ["AIRFRAME_DEVIATIONS", "MAX_FORCE", "MAX_NOISE_STD", "AirframeMismatch", "ConstantWind", "Disturbance",
-           "Disturbances", "FixedAirframe", "ObservationNoise", "WRENCH_SIZE", "airframe_deviations",
+           "Disturbances", "FixedAirframe", "ObservationNoise", "PER_STEP_HOOKS", "WIND_SIZE", "WRENCH_SIZE",
+           "airframe_deviations", "wind_slot_values",
            "available_disturbances", "disturbance_rng", "disturbed_observation", "make_disturbance",
            "register_disturbance"]

@@ -19,6 +19,7 @@ from shiplanding_env.disturbances import (
     disturbance_rng,
     disturbed_observation,
     make_disturbance,
+    wind_slot_values,
 )
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.landing import Landing, SuccessThresholds, judged_landing, landing_report
@@ -28,7 +29,7 @@ from shiplanding_env.reward import RewardWeights, reward_terms, terminal_reward
 from shiplanding_env.samplers import ScenarioSampler, make_sampler
 from shiplanding_env.scenario import Scenario
 from shiplanding_env.sensors import SensorModel, episode_key, sensor_rng
-from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY
+from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, WIND_SLOTS
 
 OBSERVATION_NAMES = PRIVILEGED.names
 OBSERVATION_SIZE = PRIVILEGED.size
@@ -326,6 +327,7 @@ class ShipLandingEnv(gym.Env):
         self.reward_weights = reward_weights or RewardWeights()
         # Each env owns its disturbance's state (SyncVectorEnv hands every sub-env the same kwargs).
         self.disturbance = copy.deepcopy(disturbance)
+        self._per_step = frozenset() if disturbance is None else self.disturbance.per_step()
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.control_period)}
 
         self.action_mode = action_mode
@@ -425,6 +427,7 @@ class ShipLandingEnv(gym.Env):
         if self.disturbance is not None:
             self.disturbance.reset(0, self._noise_rng, scenario)
             self._world[AIRFRAME_SLOTS] = airframe_deviations(self.disturbance, 0)
+            self._world[WIND_SLOTS] = wind_slot_values(self.disturbance, 0)
         self._done = False
         if self.render_mode == "human":
             self.render()
@@ -432,7 +435,7 @@ class ShipLandingEnv(gym.Env):
 
     def _observation(self) -> np.ndarray:
         obs = self._obs.copy()
-        if self.disturbance is None:
+        if "observation" not in self._per_step:
             return obs
         return disturbed_observation(self.disturbance, 0, obs, self._obs_low, self._obs_high)
 
@@ -447,9 +450,12 @@ class ShipLandingEnv(gym.Env):
         if self.normalize_actions:
             action = self.action_offset + self.action_scale * action
         if self.disturbance is not None:
-            action = self.disturbance.action(0, action)
+            if "action" in self._per_step:
+                action = self.disturbance.action(0, action)
             self._wrench[:] = 0.0
-            self.disturbance.wrench(0, self.time, self.state, self._wrench)
+            if "wrench" in self._per_step:
+                self.disturbance.wrench(0, self.time, self.state, self._wrench)
+            sim.add_wind_drag(self.state, self.time, self._world, self._work, self._wrench)
         contact, self.time = sim.advance(self.state, self.time, action, self._wrench, self._applied, self.constants,
                                          self.model, self._world, self._work)
         if contact == sim.INVALID_ACTION:  # the kernel returned before integrating: the state is unchanged
@@ -491,8 +497,7 @@ class ShipLandingEnv(gym.Env):
         self._done = terminated
         if self.render_mode == "human":
             self.render()
-        obs = self._obs.copy() if self.disturbance is None else self._observation()
-        return obs, float(reward), terminated, False, info
+        return self._observation(), float(reward), terminated, False, info
 
     def _finite_request(self, request: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The input for a finite ``request`` whose scaled form overflowed (a request of 1e308 in the

@@ -37,17 +37,25 @@ from shiplanding_env.dynamics import (
     Z,
     state_derivative,
 )
+from shiplanding_env.gusts import AIR_DENSITY, GUST_STEP, gust_filter
 from shiplanding_env.params import QuadrotorParams
 from shiplanding_env.sensors import SENSOR_FIELDS, SensorModel
 from shiplanding_env.world import (
     DECK_LINEAR_RESPONSE,
     DECK_MOTION_SIZE,
+    W_CDA_X,
+    W_CDA_Y,
+    W_CDA_Z,
     W_CREST,
     W_DECK_KIND,
     W_DECK_OFFSET,
     W_DECK_RADIUS,
     W_EPISODE_CREST,
     W_GEAR_HEIGHT,
+    W_GUST_AIRSPEED,
+    W_GUST_KEY,
+    W_GUST_SCALE_U,
+    W_GUST_SIGMA_U,
     W_HS,
     W_INERTIA_DEV,
     W_MASS_DEV,
@@ -61,6 +69,12 @@ from shiplanding_env.world import (
     W_TP,
     W_VESSEL_VX,
     W_VESSEL_VY,
+    W_WIND,
+    W_WIND_COS,
+    W_WIND_SIN,
+    W_WIND_SPEED,
+    WIND_GUSTS,
+    WIND_NONE,
 )
 
 _JIT = {"cache": True, "error_model": "numpy"}
@@ -159,7 +173,14 @@ OBSERVE_PAPER, OBSERVE_DECK, OBSERVE_SENSORS = 0, 1, 2
 """Observation kinds (``M_OBSERVATION``): ShipLanding-v0's, the irregular-sea ids' privileged deck one, and
 the sensor-only one."""
 
-WORK_SIZE = 98 + DECK_MOTION_SIZE
+GUST = 98 + DECK_MOTION_SIZE
+"""work[GUST:GUST + GUST_SIZE]: the gusts of the episode's wind, carried from step to step. work[GUST]: the index
+``k`` of the gust sample in work[GUST + 1:GUST + 4] (NaN: the gusts have not started), sample ``k + 1`` in
+work[GUST + 4:GUST + 7]; the three forming filters' states (2 each) in work[GUST + 7:GUST + 13] and coefficients
+(b0, b1, b2, a1, a2 each) in work[GUST + 13:GUST + 28]; work[GUST + 28:GUST + 31]: the wind velocity (scratch)."""
+_GUST_PREV, _GUST_NEXT, _GUST_STATE, _GUST_COEFF, _GUST_WIND = GUST + 1, GUST + 4, GUST + 7, GUST + 13, GUST + 28
+GUST_SIZE = 31
+WORK_SIZE = GUST + GUST_SIZE
 """Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing), and the few
 that carry over from one step to the next (the peak cache, the noise counter, the rotors' state, the contact
 anchor)."""
@@ -525,13 +546,14 @@ def _locate_contact(x, t0, u, c, w, h, world, gap_end, x_try, tmp):
 @numba.njit(**_JIT)
 def start_episode(work):
     """Clear what carries over from step to step (a new episode): the cached next deck maximum, the
-    noise counter, the rotors' state and the contact anchor."""
+    noise counter, the rotors' state, the contact anchor and the gusts."""
     work[PEAK_CACHE] = math.nan
     work[NOISE_COUNT] = 0.0
     for i in range(4):
         work[ROTORS + i] = math.nan
     for i in range(ANCHOR, ANCHOR + 12):
         work[i] = math.nan
+    work[GUST] = math.nan
 
 
 @numba.njit(**_JIT)
@@ -627,16 +649,137 @@ def _splitmix64(z):
 @numba.njit(**_JIT)
 def noise_uniform(key, index):
     """A uniform number in (0, 1) that depends only on the uint64 ``key`` and ``index`` (counter-based)."""
-    z = _splitmix64(_splitmix64(key) ^ index)
+    return _hashed_uniform(_splitmix64(key), index)
+
+
+@numba.njit(**_JIT)
+def _hashed_uniform(hashed_key, index):
+    """:func:`noise_uniform` of the key whose hash ``_splitmix64(key)`` is ``hashed_key`` (hashed once per use)."""
+    z = _splitmix64(hashed_key ^ index)
     return (float(z >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)
 
 
 @numba.njit(**_JIT)
 def noise_normal(key, index):
     """A standard normal number of ``key`` and ``index`` (Box-Muller on two counter-based uniforms)."""
+    return _hashed_normal(_splitmix64(key), index)
+
+
+@numba.njit(**_JIT)
+def _hashed_normal(hashed_key, index):
+    """:func:`noise_normal` of the key whose hash is ``hashed_key``: the same number, one hash fewer."""
     i = np.uint64(2) * index
-    u1, u2 = noise_uniform(key, i), noise_uniform(key, i + np.uint64(1))
+    u1, u2 = _hashed_uniform(hashed_key, i), _hashed_uniform(hashed_key, i + np.uint64(1))
     return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+_GUST_START_SALT = np.uint64(0x6057574775575747)
+_gust_filter = numba.njit(inline="always", **_JIT)(gust_filter)
+
+
+@numba.njit(**_JIT)
+def _next_gust(work, index, hashed_key):
+    """Gust sample ``index`` of the three forming filters into work[_GUST_NEXT:], their states advanced: the
+    transposed direct form of ``scipy.signal.lfilter``, driven by the counter-based normals of the gust key
+    (``hashed_key`` its hash; sample ``n``'s axis ``a`` draws index ``3 n + a``)."""
+    for axis in range(3):
+        b0, b1, b2 = work[_GUST_COEFF + 5 * axis], work[_GUST_COEFF + 5 * axis + 1], work[_GUST_COEFF + 5 * axis + 2]
+        a1, a2 = work[_GUST_COEFF + 5 * axis + 3], work[_GUST_COEFF + 5 * axis + 4]
+        z = _GUST_STATE + 2 * axis
+        e = _hashed_normal(hashed_key, np.uint64(3 * index + axis))
+        y = b0 * e + work[z]
+        work[z] = b1 * e + work[z + 1] - a1 * y
+        work[z + 1] = b2 * e - a2 * y
+        work[_GUST_NEXT + axis] = y
+
+
+@numba.njit(**_JIT)
+def _start_gusts(world, work):
+    """The episode's forming filters (:func:`shiplanding_env.gusts.gust_filter`) in a state drawn from their
+    stationary distribution (Cholesky factor of its covariance, two normals of the start key per axis), and gust
+    samples 0 and 1."""
+    key = np.uint64(world[W_GUST_KEY])
+    start_key = key ^ _GUST_START_SALT
+    for axis in range(3):
+        b0, b1, b2, a1, a2, p11, p12, p22 = _gust_filter(world[W_GUST_SIGMA_U + axis], world[W_GUST_SCALE_U + axis],
+                                                         world[W_GUST_AIRSPEED], axis == 0, GUST_STEP)
+        base = _GUST_COEFF + 5 * axis
+        work[base], work[base + 1], work[base + 2], work[base + 3], work[base + 4] = b0, b1, b2, a1, a2
+        n1, n2 = noise_normal(start_key, np.uint64(2 * axis)), noise_normal(start_key, np.uint64(2 * axis + 1))
+        l11 = math.sqrt(max(p11, 0.0))
+        l21 = p12 / l11 if l11 > 0.0 else 0.0
+        l22 = math.sqrt(max(p22 - l21 * l21, 0.0))
+        work[_GUST_STATE + 2 * axis] = l11 * n1
+        work[_GUST_STATE + 2 * axis + 1] = l21 * n1 + l22 * n2
+    hashed = _splitmix64(key)
+    _next_gust(work, 0, hashed)
+    for axis in range(3):
+        work[_GUST_PREV + axis] = work[_GUST_NEXT + axis]
+    _next_gust(work, 1, hashed)
+    work[GUST] = 0.0
+
+
+@numba.njit(**_JIT)
+def _gust_at(t, world, work):
+    """The gust (u, v, w in the wind axes) at time ``t`` >= 0 of the episode, linear between the samples
+    ``GUST_STEP`` apart; the filters run ahead as far as ``t`` needs (an earlier ``t`` restarts them)."""
+    position = max(t, 0.0) / GUST_STEP
+    k = int(position)
+    if not work[GUST] <= k:  # not started (NaN), or asked for an earlier time
+        _start_gusts(world, work)
+    index = int(work[GUST])
+    if index < k:
+        hashed = _splitmix64(np.uint64(world[W_GUST_KEY]))
+        while index < k:
+            for axis in range(3):
+                work[_GUST_PREV + axis] = work[_GUST_NEXT + axis]
+            index += 1
+            _next_gust(work, index + 1, hashed)
+    work[GUST] = float(index)
+    frac = position - k
+    return ((1.0 - frac) * work[_GUST_PREV] + frac * work[_GUST_NEXT],
+            (1.0 - frac) * work[_GUST_PREV + 1] + frac * work[_GUST_NEXT + 1],
+            (1.0 - frac) * work[_GUST_PREV + 2] + frac * work[_GUST_NEXT + 2])
+
+
+@numba.njit(**_JIT)
+def wind_velocity(t, world, work, out):
+    """The episode's wind (world frame, m/s) at ``t`` into ``out``: the mean towards the world's direction plus the
+    gusts turned from the wind axes (u along the mean wind, v 90 deg to its left, w up). Zero without a wind."""
+    speed, cos, sin = world[W_WIND_SPEED], world[W_WIND_COS], world[W_WIND_SIN]
+    out[0], out[1], out[2] = speed * cos, speed * sin, 0.0
+    if world[W_WIND] == WIND_GUSTS:
+        u, v, w = _gust_at(t, world, work)
+        out[0] += cos * u - sin * v
+        out[1] += sin * u + cos * v
+        out[2] += w
+
+
+@numba.njit(**_JIT)
+def add_wind_drag(x, t, world, work, wrench):
+    """Add the wind's quadratic drag ``-1/2 rho CdA |v_a| v_a`` (``v_a`` = ground velocity - wind at ``t``) to the
+    force of ``wrench``; nothing without a wind (``W_WIND`` 0). The step calls it once per control period, from
+    the state at the period's start, and the drag is held over the period."""
+    if world[W_WIND] == WIND_NONE:
+        return
+    wind = work[_GUST_WIND:_GUST_WIND + 3]
+    wind_velocity(t, world, work, wind)
+    ax, ay, az = x[VX] - wind[0], x[VY] - wind[1], x[VZ] - wind[2]
+    speed = math.sqrt(ax * ax + ay * ay + az * az)
+    half_rho = -0.5 * AIR_DENSITY
+    wrench[0] += half_rho * world[W_CDA_X] * speed * ax
+    wrench[1] += half_rho * world[W_CDA_Y] * speed * ay
+    wrench[2] += half_rho * world[W_CDA_Z] * speed * az
+
+
+@numba.njit(**_JIT)
+def gust_record(world, out):
+    """The episode's first ``len(out)`` gust samples (u, v, w) into ``out``, one every ``GUST_STEP``."""
+    work = np.empty(WORK_SIZE)
+    work[GUST] = math.nan
+    for k in range(out.shape[0]):
+        u, v, w = _gust_at(k * GUST_STEP, world, work)
+        out[k, 0], out[k, 1], out[k, 2] = u, v, w
 
 
 @numba.njit(**_JIT)
@@ -658,7 +801,7 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
         late_heave, late_rate, late_roll, late_pitch, clearance,
     )
     key = np.uint64(world[W_SENSOR_KEY])
-    bias_key = key ^ _BIAS_SALT
+    hashed, hashed_bias = _splitmix64(key), _splitmix64(key ^ _BIAS_SALT)
     sample = work[NOISE_COUNT]
     work[NOISE_COUNT] = sample + 1.0
     base = np.uint64(sample) * np.uint64(NOISE_STRIDE)
@@ -667,9 +810,9 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
         value = values[i]
         noise, bias = model[M_SENSOR_NOISE + i], model[M_SENSOR_BIAS + i]
         if noise > 0.0:
-            value += noise * noise_normal(key, base + np.uint64(i))
+            value += noise * _hashed_normal(hashed, base + np.uint64(i))
         if bias > 0.0:
-            value += bias * noise_normal(bias_key, np.uint64(i))
+            value += bias * _hashed_normal(hashed_bias, np.uint64(i))
         if i == 8:  # yaw, wrapped after the noise
             value = (value + math.pi) % two_pi - math.pi
         obs[i] = min(max(value, low[i]), high[i])
@@ -789,6 +932,7 @@ def _batch_step(restart, queue, worlds, states, times, actions, wrenches, applie
             _restart_env(i, queue, worlds, states, times, model, low, high, obs, potentials, steps, work)
             contact, limit, reward = CONTACT_NONE, LIMIT_NONE, 0.0
         else:
+            add_wind_drag(states[i], times[i], worlds[i], work[i], wrenches[i])
             contact, t = advance(states[i], times[i], actions[i], wrenches[i], applied[i], c, model, worlds[i],
                                  work[i])
             times[i] = t

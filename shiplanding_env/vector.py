@@ -14,7 +14,9 @@ uniforms, every env that needs its next ones in one ``fill`` call (the paper sam
 sea-state sampler in compiled code), and its Scenario is built only when asked for
 (``env.scenario(i)``, a touchdown's landing report, a disturbance's reset); any other sampler
 in Python, one ``sample`` call per episode.
-Disturbances are called per env (Python), with the same per-env generators.
+Disturbances are reset per env (Python), with the same per-env generators; per step only the hooks a
+disturbance overrides (:meth:`~shiplanding_env.disturbances.Disturbance.per_step`) run in Python, per env: the
+wind, its gusts and the airframe are world data the compiled step reads.
 
 Differences from ``SyncVectorEnv`` of single envs: ``infos`` carry only what ended
 (``termination_reason`` and ``landing``, with Gymnasium's ``_key`` masks; under
@@ -40,7 +42,12 @@ from gymnasium.vector.utils import batch_space
 from shiplanding_env import simulator as sim
 from shiplanding_env.contact import RESULT_SIZE
 from shiplanding_env.contact import compiled as contact_kernels
-from shiplanding_env.disturbances import airframe_deviations, disturbance_rng, disturbed_observation
+from shiplanding_env.disturbances import (
+    airframe_deviations,
+    disturbance_rng,
+    disturbed_observation,
+    wind_slot_values,
+)
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.env import ShipLandingEnv, contact_landing, real_array
 from shiplanding_env.landing import CONTACT_FIELDS, LANDING_FIELDS, landing_report
@@ -48,7 +55,7 @@ from shiplanding_env.reward import landing_reward, terminal_reward
 from shiplanding_env.samplers import UniformScenarioSampler
 from shiplanding_env.scenario import Scenario
 from shiplanding_env.sensors import episode_key, sensor_rng
-from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, world_size
+from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, WIND_SLOTS, world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
@@ -74,11 +81,11 @@ def _checked_seed(seed, expected: str) -> int:
 
 
 class _ScenarioForReset:
-    """The scenario of sub-env ``index`` as a disturbance's ``reset`` sees it: the weather straight from the
-    episode's draws (``sampler.weather(u)``, the function the sampler's scenario takes it from), anything else from
-    the whole :class:`Scenario`, built only when it is asked for. :class:`~shiplanding_env.wind.WeatherWind`, the
-    benchmark tiers' wind, reads only the weather, so a vector reset of a weather world builds no Scenario per env
-    (it was half of the tiers' step time at N = 256)."""
+    """The scenario of sub-env ``index`` as a disturbance's ``reset`` sees it: built only when it is asked for, and
+    the weather straight from the episode's draws where the sampler has one (``sampler.weather(u)``, the function
+    its scenario takes it from). :class:`~shiplanding_env.wind.DrydenWind` and the airframe read nothing of it,
+    :class:`~shiplanding_env.wind.WeatherWind` (the benchmark tiers' wind) only the weather, so a vector reset of
+    the sensor and tier worlds builds no Scenario per env (it was half of the tiers' step time at N = 256)."""
 
     def __init__(self, env: ShipLandingVectorEnv, index: int) -> None:
         self._env, self._index = env, index
@@ -86,7 +93,9 @@ class _ScenarioForReset:
     @property
     def weather(self):
         env = self._env
-        return env.sampler.weather(env._queue[4][self._index].tolist())
+        if callable(getattr(env.sampler, "weather", None)):
+            return env.sampler.weather(env._queue[4][self._index].tolist())
+        return env.scenario(self._index).weather
 
     def __getattr__(self, name: str):
         return getattr(self._env.scenario(self._index), name)
@@ -135,6 +144,7 @@ class ShipLandingVectorEnv(VectorEnv):
         self._end_terms = np.array([0.0 if r in (None, "touchdown") else terminal_reward(r, None, weights)
                                     for r in _REASONS])
         self.disturbance = self.config.disturbance
+        self._per_step = self.config._per_step
 
         n = self.num_envs
         size = world_size(self.sampler.max_components)
@@ -222,11 +232,11 @@ class ShipLandingVectorEnv(VectorEnv):
             for i in indices:
                 self._scenarios[i] = self._next_scenarios[i]
         if self.disturbance is not None:
-            lazy = self._uniform and callable(getattr(self.sampler, "weather", None))
             for i in indices:
-                scenario = _ScenarioForReset(self, int(i)) if lazy else self.scenario(int(i))
+                scenario = _ScenarioForReset(self, int(i)) if self._uniform else self.scenario(int(i))
                 self.disturbance.reset(int(i), self._noise_rngs[i], scenario)
                 self._worlds[i, AIRFRAME_SLOTS] = airframe_deviations(self.disturbance, int(i))
+                self._worlds[i, WIND_SLOTS] = wind_slot_values(self.disturbance, int(i))
         cursors = self._queue[3]
         used_up = indices[cursors[indices] >= self._queue[0].shape[1]]
         if len(used_up):
@@ -267,11 +277,11 @@ class ShipLandingVectorEnv(VectorEnv):
 
     def _observations(self, indices: np.ndarray | None = None) -> np.ndarray:
         """The observations handed out (of ``indices``, default all), through the disturbance if any."""
-        if indices is None and self.disturbance is None:
+        if indices is None and "observation" not in self._per_step:
             return self._obs.copy()
         indices = np.arange(self.num_envs) if indices is None else indices
         obs = self._obs[indices]
-        if self.disturbance is not None:
+        if "observation" in self._per_step:
             for row, i in enumerate(indices):
                 obs[row] = disturbed_observation(self.disturbance, int(i), obs[row], self.config._obs_low,
                                                  self.config._obs_high)
@@ -292,15 +302,19 @@ class ShipLandingVectorEnv(VectorEnv):
         # (In physical units the kernel clamps each request to +-ACTION_LIMIT itself.)
         restart = self._autoreset  # next-step autoreset: these envs restart instead of stepping
         if self.disturbance is not None:
-            actions = np.array(actions)
-            self._wrenches[:] = 0.0
-            for i in np.flatnonzero(~restart):
-                disturbed = self.disturbance.action(int(i), actions[i])
-                if np.isnan(disturbed).any():
-                    raise ValueError(f"the disturbance {self.disturbance!r} turned the action of env {i} into "
-                                     f"{disturbed!r}")
-                actions[i] = np.clip(disturbed, -sim.ACTION_LIMIT, sim.ACTION_LIMIT)
-                self.disturbance.wrench(int(i), self.times[i], self.states[i], self._wrenches[i])
+            self._wrenches[:] = 0.0  # the compiled step adds the wind's drag; Python hooks only where there are any
+            hooks = self._per_step
+            if "action" in hooks:
+                actions = np.array(actions)
+            for i in np.flatnonzero(~restart) if hooks & {"action", "wrench"} else ():
+                if "action" in hooks:
+                    disturbed = self.disturbance.action(int(i), actions[i])
+                    if np.isnan(disturbed).any():
+                        raise ValueError(f"the disturbance {self.disturbance!r} turned the action of env {i} into "
+                                         f"{disturbed!r}")
+                    actions[i] = np.clip(disturbed, -sim.ACTION_LIMIT, sim.ACTION_LIMIT)
+                if "wrench" in hooks:
+                    self.disturbance.wrench(int(i), self.times[i], self.states[i], self._wrenches[i])
         self._step_kernel(restart, self._queue, self._worlds, self.states, self.times,
                           actions, self._wrenches, self._applied, config.constants, config.model,
                           config._obs_low, config._obs_high, self._obs, self._potentials, self._rewards,

@@ -15,9 +15,11 @@ speed at 20 ft. Taylor's frozen-turbulence hypothesis turns space into time at t
 lengths of 10 ft are used (the spec stops there).
 
 The gusts are made by passing unit white noise through the Dryden forming filters, discretised
-with the bilinear transform of ``scipy.signal`` at ``GUST_STEP``; each record starts from the
-filters' stationary state (a burn-in of ten time constants), so the first gust of an episode is
-as strong as any other.
+with the bilinear transform at ``GUST_STEP`` (:func:`forming_filter`, in closed form). They run inside
+the compiled step (``shiplanding_env.simulator``): the noise is the sensors' counter-based normal of the
+episode's gust key and the sample's index, so the single env and every row of the native vector env draw
+the same gusts with no Python per step. Each episode's filters start in their stationary state, drawn
+from its closed-form covariance (:func:`gust_filter`), so the first gust is as strong as any other.
 
 Drag: ``F = -1/2 rho CdA |v_a| v_a`` per world axis, ``v_a`` the airframe's velocity relative to
 the air (ground velocity minus wind). With the default areas a 5 m/s wind pushes a hovering
@@ -32,17 +34,13 @@ import math
 import numbers
 
 import numpy as np
-from scipy import signal
 
+from shiplanding_env import simulator as sim
 from shiplanding_env.disturbances import Disturbance
+from shiplanding_env.gusts import AIR_DENSITY, GUST_STEP, gust_filter
+from shiplanding_env.world import HEADER_SIZE, WIND_GUSTS, WIND_MEAN, WIND_SLOTS
 
 FEET = 0.3048
-AIR_DENSITY = 1.225
-"""Sea-level air density, kg/m^3 (ISA)."""
-GUST_STEP = 0.05
-"""Sample period (s) of the turbulence records; the wind is interpolated linearly between samples."""
-GUST_RECORD = 60.0
-"""Seconds of turbulence drawn at a time (a record is extended when an episode runs past it)."""
 MIN_AIRSPEED = 1.0
 """Floor on the airspeed of the frozen-turbulence hypothesis, m/s."""
 MAX_WIND = 30.0
@@ -78,55 +76,34 @@ def forming_filter(sigma: float, scale: float, airspeed: float, longitudinal: bo
 
     The continuous filter has ``|H(j omega)|^2 = pi Phi(omega) / step`` (the noise's one-sided PSD is
     ``step / pi``): ``H_u = sigma sqrt(2 T / step) / (1 + T s)`` and ``H_v = H_w = sigma sqrt(T / step)
-    (1 + sqrt(3) T s) / (1 + T s)^2`` with ``T = L / V``. Its bilinear transform ``s = 2 (z - 1) / (step (z + 1))``
-    is written in closed form, then the gain is set so that the discrete output's variance (the sum of the
-    squared impulse response) is exactly ``sigma^2``: the bilinear map warps frequencies near Nyquist and
-    would otherwise lose up to 15 % of the vertical gusts' standard deviation in a 30 m/s wind.
+    (1 + sqrt(3) T s) / (1 + T s)^2`` with ``T = L / V``. Its bilinear transform is written in closed form and its
+    gain set so that the discrete output's variance is exactly ``sigma^2``: :func:`gust_filter`, which the compiled
+    step runs.
     """
-    t = scale / airspeed
-    c = 2.0 * t / step
-    if longitudinal:  # (z + 1) / ((c + 1) z + (1 - c))
-        b, a = np.array([1.0, 1.0]), np.array([c + 1.0, 1.0 - c])
-    else:  # (z + 1)((sqrt3 c + 1) z + (1 - sqrt3 c)) / ((c + 1) z + (1 - c))^2
-        p, q = math.sqrt(3.0) * c + 1.0, 1.0 - math.sqrt(3.0) * c
-        b = np.array([p, p + q, q])
-        a = np.array([(c + 1.0) ** 2, 2.0 * (c + 1.0) * (1.0 - c), (1.0 - c) ** 2])
-    b, a = b / a[0], a / a[0]
-    impulse = np.zeros(int(40.0 * max(t, step) / step) + 64)
-    impulse[0] = 1.0
-    variance = float(np.sum(signal.lfilter(b, a, impulse) ** 2))
-    return b * (sigma / math.sqrt(variance)), a
+    b0, b1, b2, a1, a2, _, _, _ = gust_filter(float(sigma), float(scale), float(airspeed), bool(longitudinal),
+                                              float(step))
+    if longitudinal:
+        return np.array([b0, b1]), np.array([1.0, a1])
+    return np.array([b0, b1, b2]), np.array([1.0, a1, a2])
 
 
-class DrydenGust:
-    """One episode's turbulence: gust velocities (u, v, w in the wind axes) over time, drawn from ``rng``."""
+def wind_slots(kind: int, speed: float, heading: float, sigma, scale, airspeed: float, key: int, cda) -> np.ndarray:
+    """The world's :data:`~shiplanding_env.world.WIND_SLOTS` of a wind: its ``kind`` (``WIND_MEAN`` or
+    ``WIND_GUSTS``), mean ``speed`` (m/s) towards ``heading`` (rad from +x), the Dryden ``sigma`` and ``scale``
+    (u, v, w), the frozen-turbulence ``airspeed``, the gusts' noise ``key`` (below 2^52) and the drag areas ``cda``."""
+    return np.array([kind, speed, math.cos(heading), math.sin(heading), *sigma, *scale, airspeed, key, *cda],
+                    dtype=np.float64)
 
-    def __init__(self, sigma, scale, airspeed: float, rng: np.random.Generator) -> None:
-        self.rng = rng
-        self.filters = [forming_filter(s, length, airspeed, axis == 0) for axis, (s, length) in
-                        enumerate(zip(sigma, scale))]
-        settle = int(math.ceil(10.0 * max(scale) / airspeed / GUST_STEP))
-        self._state = [np.zeros(len(a) - 1) for _, a in self.filters]
-        self.samples = np.zeros((0, 3))
-        self._draw(settle)  # burn-in: start from the stationary state
-        self.samples = np.zeros((0, 3))
-        self._draw(int(GUST_RECORD / GUST_STEP) + 1)
 
-    def _draw(self, n: int) -> None:
-        noise = self.rng.standard_normal((n, 3))
-        chunk = np.empty((n, 3))
-        for axis, (b, a) in enumerate(self.filters):
-            chunk[:, axis], self._state[axis] = signal.lfilter(b, a, noise[:, axis], zi=self._state[axis])
-        self.samples = np.vstack([self.samples, chunk])
-
-    def at(self, time: float) -> np.ndarray:
-        """Gust velocity (u, v, w) at ``time`` >= 0 s, linear between samples."""
-        position = max(time, 0.0) / GUST_STEP
-        k = int(position)
-        while k + 1 >= len(self.samples):
-            self._draw(int(GUST_RECORD / GUST_STEP))
-        frac = position - k
-        return (1.0 - frac) * self.samples[k] + frac * self.samples[k + 1]
+def gust_samples(sigma, scale, airspeed: float, key: int, count: int) -> np.ndarray:
+    """The first ``count`` gust samples (u, v, w in the wind axes, one every :data:`GUST_STEP`) that the compiled
+    step draws for the Dryden ``sigma`` and ``scale`` (3 each), the frozen-turbulence ``airspeed`` and the noise
+    ``key``: what an episode with these slots meets at ``t = k GUST_STEP``, ``(count, 3)``."""
+    world = np.zeros(HEADER_SIZE)
+    world[WIND_SLOTS] = wind_slots(WIND_GUSTS, 0.0, 0.0, sigma, scale, airspeed, key, (0.0, 0.0, 0.0))
+    out = np.empty((int(count), 3))
+    sim.gust_record(world, out)
+    return out
 
 
 def drag_force(relative_air_velocity, cda, density: float = AIR_DENSITY) -> np.ndarray:
@@ -177,35 +154,59 @@ class _WindWithGusts(Disturbance):
         if not shape_ok or len(areas) != 3 or not all(math.isfinite(v) and 0.0 <= v <= 1.0 for v in areas):
             raise ValueError(f"{name}.cda must be 3 drag areas in [0, 1] m^2, got {cda!r}")
         self.turbulence, self.altitude, self.cda = turbulence, float(altitude), areas
-        self._episodes: dict[int, tuple[np.ndarray, np.ndarray, DrydenGust | None]] = {}
+        self._episodes: dict[int, np.ndarray] = {}
 
     def _start(self, index: int, rng: np.random.Generator, speed: float, heading: float, w20: float) -> None:
         """Episode ``index``'s wind: the mean ``speed`` (m/s) towards ``heading`` (rad), and, with turbulence
         and ``w20 > 0``, Dryden gusts of the intensities and scales of ``w20`` (the wind at 20 ft) at the
-        altitude, at the airspeed ``max(speed, 1 m/s)``, from a generator seeded by one draw of ``rng``."""
-        axes = np.array([[math.cos(heading), -math.sin(heading), 0.0], [math.sin(heading), math.cos(heading), 0.0],
-                         [0.0, 0.0, 1.0]])  # columns: u, v, w directions in the world frame
-        gust_rng = np.random.Generator(np.random.PCG64(int(rng.integers(2**63))))
-        gust = None
+        altitude, at the airspeed ``max(speed, 1 m/s)``, keyed by one draw of ``rng`` (its top 52 bits)."""
+        key = int(rng.integers(2**63)) >> 11
         if self.turbulence and w20 > 0.0:
             sigma, scale = dryden_parameters(w20, self.altitude)
-            gust = DrydenGust(sigma, scale, max(speed, MIN_AIRSPEED), gust_rng)
-        self._episodes[index] = (speed * axes[:, 0], axes, gust)
+            kind, airspeed = WIND_GUSTS, max(speed, MIN_AIRSPEED)
+        else:
+            sigma = scale = (0.0, 0.0, 0.0)
+            kind, airspeed = WIND_MEAN, 0.0
+        self._episodes[index] = wind_slots(kind, speed, heading, sigma, scale, airspeed, key, self.cda)
+
+    def wind_slots(self, index: int) -> np.ndarray:
+        """Env ``index``'s wind as the world's :data:`~shiplanding_env.world.WIND_SLOTS`: the compiled step blows
+        it (the wind at the period's start, its drag held over the period), so no Python runs per step."""
+        return self._episodes[index]
 
     def mean_wind(self, index: int) -> np.ndarray:
         """The mean wind velocity (world frame, m/s) of env ``index``'s episode: :meth:`wind` without the gusts."""
-        return self._episodes[index][0].copy()
+        slots = self._episodes[index]
+        return slots[1] * np.array([slots[2], slots[3], 0.0])
+
+    def _world_and_work(self, index: int):
+        world, work = np.zeros(HEADER_SIZE), np.zeros(sim.WORK_SIZE)
+        world[WIND_SLOTS] = self._episodes[index]
+        sim.start_episode(work)
+        return world, work
 
     def wind(self, index: int, time: float) -> np.ndarray:
-        """The wind velocity (world frame, m/s) env ``index`` meets at ``time``."""
-        mean, axes, gust = self._episodes[index]
-        return mean if gust is None else mean + axes @ gust.at(time)
+        """The wind velocity (world frame, m/s) env ``index`` meets at ``time``: the compiled step's, recomputed
+        from the episode's start (for inspection and tests; the envs never call it)."""
+        return self.wind_record(index, [time])[0]
 
-    def wrench(self, index, time, state, out) -> None:
-        force = drag_force(state[3:6] - self.wind(index, time), self.cda)
-        out[0] += force[0]
-        out[1] += force[1]
-        out[2] += force[2]
+    def wind_record(self, index: int, times) -> np.ndarray:
+        """The wind (world frame, m/s) at each of ``times``, ``(n, 3)``: :meth:`wind` at each, the gusts run on
+        from one time to the next (so an hour of increasing times costs an hour of gusts, not n of them)."""
+        world, work = self._world_and_work(index)
+        times = np.asarray(times, dtype=np.float64).ravel()
+        out = np.empty((len(times), 3))
+        for k, t in enumerate(times):
+            sim.wind_velocity(float(t), world, work, out[k])
+        return out
+
+    def drag(self, index: int, time: float, state) -> np.ndarray:
+        """The wind's force (world frame, N) on env ``index``'s airframe in ``state`` at ``time``: the force the
+        compiled step holds over the period that starts then, ``drag_force(v - wind(index, time), cda)``."""
+        world, work = self._world_and_work(index)
+        out = np.zeros(6)
+        sim.add_wind_drag(np.asarray(state, dtype=np.float64), float(time), world, work, out)
+        return out[:3]
 
 
 class DrydenWind(_WindWithGusts):
@@ -282,5 +283,5 @@ class WeatherWind(_WindWithGusts):
         self._start(index, rng, weather.wind_at(self.altitude), weather.direction, weather.w20)
 
 
-__all__ = ["AIR_DENSITY", "DrydenGust", "DrydenWind", "WeatherWind", "drag_force", "dryden_parameters",
-           "dryden_psd", "forming_filter"]
+__all__ = ["AIR_DENSITY", "GUST_STEP", "DrydenWind", "WeatherWind", "drag_force", "dryden_parameters", "dryden_psd",
+           "forming_filter", "gust_filter", "gust_samples", "wind_slots"]

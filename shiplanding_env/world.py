@@ -30,6 +30,12 @@ Layout (``W_*`` offsets): a header, then ``M`` wave components of ``COMPONENT_SI
 ``W_DECK_DOFS``           the linear-response deck's degrees of freedom: 6 (surge, sway, heave,
                           roll, pitch, yaw); any other value (3, or 0 in a world that never set
                           it) is the three-dof deck (heave, roll, pitch); unread for the point float
+``W_WIND .. W_CDA_Z``     the episode's wind (:data:`WIND_SLOTS`, 0: none; written by a wind
+                          disturbance at reset): its kind (:data:`WIND_NONE`, ``WIND_MEAN``,
+                          ``WIND_GUSTS``), the mean speed in m/s and the cosine and sine of the
+                          direction it blows towards, the Dryden intensities (u, v, w) in m/s and
+                          scale lengths in m, the frozen-turbulence airspeed in m/s, the gusts' noise
+                          key (an integer below 2^52) and the airframe's drag areas (x, y, z) in m^2
 component ``j``           ``kx, ky, amplitude, omega, phase, rate`` at
                           ``HEADER_SIZE + COMPONENT_SIZE j`` (``rate = k . v_vessel - omega``),
                           then the deck's complex response per unit amplitude to it: heave
@@ -68,10 +74,16 @@ from shiplanding_env.params import GRAVITY
 (W_SEA_KIND, W_COMPONENTS, W_DECK_KIND, W_VESSEL_X0, W_VESSEL_Y0, W_VESSEL_VX, W_VESSEL_VY, W_DECK_OFFSET,
  W_DECK_RADIUS, W_PAD_RADIUS, W_GEAR_HEIGHT, W_CREST, W_PERIOD, W_HEADING, W_SURFACE_TOP, W_HS, W_TP,
  W_EPISODE_CREST, W_SENSOR_KEY, W_MASS_DEV, W_INERTIA_DEV, W_THRUST_DEV, W_TORQUE_DEV, W_ROTOR_TAU,
- W_DECK_DOFS) = range(25)
+ W_DECK_DOFS, W_WIND, W_WIND_SPEED, W_WIND_COS, W_WIND_SIN, W_GUST_SIGMA_U, W_GUST_SIGMA_V, W_GUST_SIGMA_W,
+ W_GUST_SCALE_U, W_GUST_SCALE_V, W_GUST_SCALE_W, W_GUST_AIRSPEED, W_GUST_KEY, W_CDA_X, W_CDA_Y,
+ W_CDA_Z) = range(40)
 AIRFRAME_SLOTS = slice(W_MASS_DEV, W_ROTOR_TAU + 1)
 """The header entries of the episode's airframe (written by a mismatch disturbance at reset)."""
-HEADER_SIZE = 25
+WIND_SLOTS = slice(W_WIND, W_CDA_Z + 1)
+"""The header entries of the episode's wind (written by a wind disturbance at reset, blown by the compiled step)."""
+WIND_NONE, WIND_MEAN, WIND_GUSTS = 0, 1, 2
+"""``W_WIND``: no wind; a mean wind alone; a mean wind with Dryden gusts."""
+HEADER_SIZE = 40
 (C_KX, C_KY, C_AMPLITUDE, C_OMEGA, C_PHASE, C_RATE, C_HEAVE_RE, C_HEAVE_IM, C_ROLL_RE, C_ROLL_IM, C_PITCH_RE,
  C_PITCH_IM, C_SURGE_RE, C_SURGE_IM, C_SWAY_RE, C_SWAY_IM, C_YAW_RE, C_YAW_IM) = range(18)
 COMPONENT_SIZE = 18

@@ -59,8 +59,8 @@ def _sensors_episode(name: str, scenario, episode: int, fly: bool = True):
         env.reset(seed=episode_seed(0, episode), options={"scenario": scenario})
     raw = env.unwrapped
     wind, mismatch = raw.disturbance.parts
-    mean, _, gust = wind._episodes[0]
-    drawn = (run, mean.copy(), gust.samples.copy(), np.array(mismatch.airframe(0)),
+    gusts = wind.wind_record(0, np.arange(1200) * 0.05) - wind.mean_wind(0)  # the first 60 s of gusts
+    drawn = (run, wind.mean_wind(0), gusts, np.array(mismatch.airframe(0)),
              raw._world[AIRFRAME_SLOTS].copy(), raw._world[W_SENSOR_KEY])
     env.close()
     return drawn
@@ -68,8 +68,8 @@ def _sensors_episode(name: str, scenario, episode: int, fly: bool = True):
 
 def test_a_condition_gives_every_controller_the_same_gusts_and_airframe():
     """The robust NMPC and the shipped sensor PPO agent (another policy, its own action arguments) fly episode 0 of
-    the paper suite under ``sensors`` differently, yet meet the same mean wind, gust record (the common part: a
-    record grows with the episode), airframe and sensor-noise key; episode 1 draws other ones."""
+    the paper suite under ``sensors`` differently, yet meet the same mean wind, gusts (the first 60 s of
+    them), airframe and sensor-noise key; episode 1 draws other ones."""
     scenario = make_suite("paper", 1, 0)[0]
     nmpc_run, *nmpc_drawn = _sensors_episode("robust-nmpc", scenario, 0)
     ppo_run, *ppo_drawn = _sensors_episode("ppo-sensors", scenario, 0)
@@ -79,9 +79,7 @@ def test_a_condition_gives_every_controller_the_same_gusts_and_airframe():
     (mean, gusts, airframe, slots, key), (ppo_mean, ppo_gusts, ppo_airframe, ppo_slots, ppo_key) = nmpc_drawn, ppo_drawn
     assert np.linalg.norm(mean) > 0.0 and gusts.std() > 0.0 and np.any(airframe != 0.0)
     np.testing.assert_array_equal(ppo_mean, mean)
-    common = min(len(gusts), len(ppo_gusts))
-    assert common * 0.05 >= 60.0  # at least the first 60 s record
-    np.testing.assert_array_equal(ppo_gusts[:common], gusts[:common])
+    np.testing.assert_array_equal(ppo_gusts, gusts)
     np.testing.assert_array_equal(ppo_airframe, airframe)
     np.testing.assert_array_equal(ppo_slots, slots)
     np.testing.assert_array_equal(slots, airframe)  # what the simulator flies is what was drawn

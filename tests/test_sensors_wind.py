@@ -3,7 +3,6 @@ the mismatched airframe and lagging rotors against closed forms, the counter-bas
 observation against the truth, single env == native vector env, the sensor-mode briefing, bad input."""
 
 import dataclasses
-import functools
 import math
 
 import gymnasium as gym
@@ -23,7 +22,6 @@ from shiplanding_env.sensors import KEY_LIMIT, MAX_LATENCY, SENSOR_FIELDS, Senso
 from shiplanding_env.wind import (
     AIR_DENSITY,
     GUST_STEP,
-    DrydenGust,
     DrydenWind,
     drag_force,
     dryden_parameters,
@@ -165,23 +163,65 @@ def test_forming_filters_have_the_dryden_spectrum_below_an_eighth_of_nyquist(spe
             print(f"w at {speed} m/s: filter PSD / Dryden PSD = {ratio.min():.3f}-{ratio.max():.3f} below Nyquist/8")
 
 
+def test_gust_filter_variance_and_state_covariance_are_the_closed_forms():
+    """``wind.gust_filter``'s closed forms against what they stand for: the output variance against the sum of the
+    squared impulse response (``scipy.signal.lfilter``) to 1e-9, and the state covariance against the discrete
+    Lyapunov equation ``P = A P A^T + B B^T`` of lfilter's transposed direct form (``scipy.linalg``) to 1e-7,
+    from the shortest time constant a 30 m/s wind gives (L_w / V = 0.1 s) to the longest (L_u at 1 m/s, 23 s)."""
+    from scipy.linalg import solve_discrete_lyapunov
+
+    for sigma, scale, airspeed in ((0.98, 23.05, 5.0), (0.5, 3.05, 5.0), (2.0, 3.05, 30.0), (0.2, 23.05, 1.0)):
+        for longitudinal in (True, False):
+            b0, b1, b2, a1, a2, p11, p12, p22 = wind_module.gust_filter(sigma, scale, airspeed, longitudinal,
+                                                                         GUST_STEP)
+            b, a = np.array([b0, b1, b2]), np.array([1.0, a1, a2])
+            impulse = np.zeros(int(60.0 * scale / airspeed / GUST_STEP) + 64)
+            impulse[0] = 1.0
+            assert np.sum(signal.lfilter(b, a, impulse) ** 2) == pytest.approx(sigma**2, rel=1e-9)
+            transition = np.array([[-a1, 1.0], [-a2, 0.0]])
+            drive = np.array([b1 - a1 * b0, b2 - a2 * b0])
+            expected = solve_discrete_lyapunov(transition, np.outer(drive, drive))
+            # scipy's numerical solution loses digits as the poles near 1 (23 s at 0.05 s: c = 920): 4e-9 there
+            np.testing.assert_allclose([[p11, p12], [p12, p22]], expected, rtol=1e-7, atol=1e-12 * sigma**2)
+            fb, fa = forming_filter(sigma, scale, airspeed, longitudinal)
+            np.testing.assert_array_equal(fb, b[:len(fb)])
+            np.testing.assert_array_equal(fa, a[:len(fa)])
+
+
+def test_compiled_gusts_are_lfilter_of_the_counter_noise_from_the_stationary_draw():
+    """The step's gusts are ``scipy.signal.lfilter`` of the counter-based normals (sample n's axis a: index 3 n + a
+    of the gust key) through ``forming_filter``, started from ``zi = L z`` (``L`` the Cholesky factor of
+    ``gust_filter``'s stationary covariance, ``z`` two normals of the key's start stream per axis): to 1e-12."""
+    sigma, scale = dryden_parameters(4.0, 3.0)
+    key, count = 123456789, 400
+    record = wind_module.gust_samples(sigma, scale, 4.0, key, count)
+    noise = np.array([[sim.noise_normal(np.uint64(key), np.uint64(3 * n + a)) for a in range(3)] for n in range(count)])
+    start_key = np.uint64(key) ^ sim._GUST_START_SALT
+    for axis in range(3):
+        *_, p11, p12, p22 = wind_module.gust_filter(sigma[axis], scale[axis], 4.0, axis == 0, GUST_STEP)
+        z = [sim.noise_normal(start_key, np.uint64(2 * axis + i)) for i in range(2)]
+        l11 = math.sqrt(p11)
+        l21 = p12 / l11
+        zi = np.array([l11 * z[0], l21 * z[0] + math.sqrt(max(p22 - l21**2, 0.0)) * z[1]])
+        b, a = forming_filter(sigma[axis], scale[axis], 4.0, axis == 0)
+        expected, _ = signal.lfilter(b, a, noise[:, axis], zi=zi[:len(a) - 1])
+        np.testing.assert_allclose(record[:, axis], expected, rtol=0, atol=1e-12 * sigma[axis])
+
+
 def test_gust_record_has_the_dryden_variance_and_spectrum():
-    """A 60 000 s record of the discrete filters (``wind.DrydenGust``) at W20 = V = 5 m/s (the sensor world's
+    """A 60 000 s record of the compiled gusts (``wind.gust_samples``) at W20 = V = 5 m/s (the sensor world's
     strongest) at the landing's 3 m: sigma_u = sigma_v = 0.98 m/s, sigma_w = 0.50 m/s, T_u = 4.6 s, T_w = 0.61 s.
 
     Its variance against the spec's sigma^2 (the std of that estimate is 1.1 % for u, 0.3 % for w): within 5 %.
     Its spectrum, Welch (Hann, 4096-sample = 205 s segments, half overlapping: 584 of them), against the closed-form
     Dryden PSD averaged in 4 log bands per axis from 0.3 / T to Nyquist / 8 (5-178 frequency bins each): within
-    12 %. Seed 2024: variance 1.010, 0.995, 1.005 sigma^2; bands u 1.051-0.997-1.012-1.003, v 1.001-1.009-1.009-1.008,
-    w 1.060-1.080-1.068-1.051. Across 40 seeds the bands' spread is 0.5-2.5 % and the worst of the 480 band ratios
-    is 9.5 % off (w's lowest band: the +6 % of the filter at 5 m/s, above, plus noise); seed 2024 is fixed.
+    12 %. Key 2024: variance 1.007, 1.001, 1.002 sigma^2; every band within 8 % (w's lowest band carries the +6 %
+    of the filter at 5 m/s, above); the key is fixed.
     """
     airspeed = 5.0
     sigma, length = dryden_spec(airspeed)
-    gust = DrydenGust(sigma, length, airspeed, np.random.default_rng(2024))
     n = int(60_000.0 / GUST_STEP)
-    gust._draw(n)  # one chunk (extending through gust.at appends 60 s at a time)
-    record = gust.samples[:n]
+    record = wind_module.gust_samples(sigma, length, airspeed, 2024, n)
     np.testing.assert_allclose(record.var(axis=0) / sigma**2, 1.0, atol=0.05)
     np.testing.assert_allclose(record.mean(axis=0) / sigma, 0.0, atol=0.05)
     f, psd_hz = signal.welch(record, fs=1.0 / GUST_STEP, nperseg=4096, axis=0)
@@ -200,31 +240,37 @@ def test_gust_record_has_the_dryden_variance_and_spectrum():
     assert np.abs(corr[np.triu_indices(3, 1)]).max() < 0.02
 
 
-def test_gust_record_is_stationary_from_its_first_sample(monkeypatch):
-    """The burn-in starts every record in the filters' stationary state: no ramp-up of the gusts."""
-    monkeypatch.setattr(wind_module, "forming_filter", functools.lru_cache(wind_module.forming_filter))  # 600 alike
+def test_gust_record_is_stationary_from_its_first_sample():
+    """The filters start from a draw of their stationary state: no ramp-up of the gusts (a record started from
+    rest would reach only about 40 % of sigma_u^2 over its first 2 s)."""
     airspeed = 6.0
-    sigma, scale = dryden_parameters(airspeed, 3.0)  # T_u = 3.8 s: a record from rest would need ~10 s
-    first = np.array([DrydenGust(sigma, scale, airspeed, np.random.default_rng(seed)).samples[:41]
-                      for seed in range(600)])  # (seeds, the first 2 s, axes)
-    variance = (first**2).mean(axis=0)  # zero-mean process: E[x^2] across seeds at each time
-    np.testing.assert_allclose(variance[0] / sigma**2, 1.0, atol=0.2)  # at t = 0 already
-    np.testing.assert_allclose(variance.mean(axis=0) / sigma**2, 1.0, atol=0.12)
+    sigma, scale = dryden_parameters(airspeed, 3.0)  # T_u = 3.8 s
+    first = np.array([wind_module.gust_samples(sigma, scale, airspeed, key, 41) for key in range(1, 1201)])
+    variance = (first**2).mean(axis=0)  # zero-mean process: E[x^2] across keys at each time
+    np.testing.assert_allclose(variance[0] / sigma**2, 1.0, atol=0.15)  # at t = 0 already
+    np.testing.assert_allclose(variance.mean(axis=0) / sigma**2, 1.0, atol=0.1)
 
 
 def test_gust_is_interpolated_linearly_between_samples_and_rotated_into_the_wind_axes():
     wind = DrydenWind(mean_speed=4.0, direction=math.pi / 2)
     wind.reset(0, np.random.default_rng(1), None)
-    mean, axes, gust = wind._episodes[0]
-    np.testing.assert_allclose(mean, [0.0, 4.0, 0.0], atol=1e-12)  # blows towards +y
+    np.testing.assert_allclose(wind.mean_wind(0), [0.0, 4.0, 0.0], atol=1e-12)  # blows towards +y
+    slots = wind.wind_slots(0)
+    sigma, scale = dryden_parameters(4.0, 3.0)
+    samples = wind_module.gust_samples(sigma, scale, 4.0, int(slots[11]), 40)
     k = 17
-    np.testing.assert_allclose(gust.at(k * GUST_STEP), gust.samples[k], atol=1e-12)
-    np.testing.assert_allclose(gust.at((k + 0.25) * GUST_STEP), 0.75 * gust.samples[k] + 0.25 * gust.samples[k + 1],
-                               atol=1e-12)
-    u, v, w = gust.at(0.8)
-    np.testing.assert_allclose(wind.wind(0, 0.8), [-v, 4.0 + u, w], atol=1e-12)  # u along +y, v along -x
-    sigma, _ = dryden_parameters(4.0, 3.0)
-    np.testing.assert_allclose(gust.samples.std(axis=0) / sigma, 1.0, atol=0.35)  # 60 s: roughly sigma
+    for frac in (0.0, 0.25, 0.7):
+        u, v, w = (1.0 - frac) * samples[k] + frac * samples[k + 1]
+        # u along +y, v along -x
+        np.testing.assert_allclose(wind.wind(0, (k + frac) * GUST_STEP), [-v, 4.0 + u, w], atol=1e-12)
+    # Later times are computed on from the earlier ones; an earlier time starts the record again.
+    world, work = np.zeros(wind_module.HEADER_SIZE), np.zeros(sim.WORK_SIZE)
+    world[wind_module.WIND_SLOTS] = slots
+    sim.start_episode(work)
+    out = np.empty(3)
+    for t in (0.0, 1.3, 0.4):
+        sim.wind_velocity(t, world, work, out)
+        np.testing.assert_array_equal(out, wind.wind(0, t))
 
 
 # --- 2. Quadratic drag ---------------------------------------------------------------------------
@@ -233,20 +279,22 @@ def test_gust_is_interpolated_linearly_between_samples_and_rotated_into_the_wind
 def test_steady_wind_pushes_a_hovering_quad_with_half_rho_cda_v_squared():
     wind = DrydenWind(mean_speed=5.0, direction=0.0, turbulence=False)
     wind.reset(0, np.random.default_rng(0), None)
-    out = np.zeros(6)
-    wind.wrench(0, 3.0, np.zeros(12), out)
     assert 0.5 * 1.225 * 0.04 * 25 == pytest.approx(0.6125)
-    np.testing.assert_allclose(out, [0.6125, 0, 0, 0, 0, 0], atol=1e-12)
-    out[:] = 0.0
+    np.testing.assert_allclose(wind.drag(0, 3.0, np.zeros(12)), [0.6125, 0, 0], atol=1e-12)
     moving_with_it = np.zeros(12)
     moving_with_it[3] = 5.0
-    wind.wrench(0, 3.0, moving_with_it, out)
-    np.testing.assert_array_equal(out, np.zeros(6))
+    np.testing.assert_array_equal(wind.drag(0, 3.0, moving_with_it), np.zeros(3))
     crosswind = DrydenWind(mean_speed=5.0, direction=-math.pi / 2, turbulence=False)
     crosswind.reset(0, np.random.default_rng(0), None)
-    out[:] = 0.0
-    crosswind.wrench(0, 0.0, np.zeros(12), out)
-    np.testing.assert_allclose(out, [0, -0.6125, 0, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(crosswind.drag(0, 0.0, np.zeros(12)), [0, -0.6125, 0], atol=1e-12)
+    # The compiled drag is drag_force of the air-relative velocity, gusts included.
+    gusty = DrydenWind(mean_speed=5.0, direction=0.4)
+    gusty.reset(0, np.random.default_rng(5), None)
+    state = np.zeros(12)
+    state[3:6] = [1.0, -0.5, 0.3]
+    for t in (0.0, 0.87, 12.3):
+        np.testing.assert_allclose(gusty.drag(0, t, state), drag_force(state[3:6] - gusty.wind(0, t), gusty.cda),
+                                   rtol=1e-12, atol=1e-15)
 
 
 def test_drag_opposes_the_air_relative_velocity():
@@ -293,7 +341,8 @@ def test_gusty_wind_wrench_is_held_from_the_state_at_the_period_start():
     forces = []
     for _ in range(15):
         x, t = env.unwrapped.state.copy(), env.unwrapped.time
-        force = drag_force(x[3:6] - wind.wind(0, t), wind.cda)
+        force = wind.drag(0, t, x)
+        np.testing.assert_allclose(force, drag_force(x[3:6] - wind.wind(0, t), wind.cda), rtol=1e-12)
         forces.append(force)
         for _ in range(5):
             x = numpy_rk4_step(x, HOVER, constants, 0.02, (*force, 0.0, 0.0, 0.0))
@@ -880,3 +929,23 @@ def test_dryden_wind_draws_speed_and_direction_per_episode():
 def test_numpy_numbers_are_numbers():
     assert SensorModel(attitude=np.float32(0.01), deck_latency=np.int64(0)).attitude == pytest.approx(0.01)
     assert DrydenWind(mean_speed=np.float64(3.0), altitude=np.float32(3.0), direction=np.int64(1)).direction == 1.0
+
+
+def test_the_sensor_and_tier_worlds_call_no_disturbance_hook_per_step():
+    """The wind, its gusts and the airframe are world data the compiled step reads: a Sensors id and a tier id call
+    no disturbance hook per step, while a disturbance of one's own is called for the hooks it overrides (and its
+    wrench adds to the wind's drag)."""
+    from shiplanding_env.disturbances import ConstantWind, ObservationNoise
+
+    for env_id in ("ShipLanding-Sensors-v0", "ShipLanding-Calm-v1"):
+        assert gym.make(env_id).unwrapped._per_step == frozenset()
+    assert Disturbances(DrydenWind(), AirframeMismatch()).per_step() == frozenset()
+    assert Disturbances(DrydenWind(), ConstantWind((0.3, 0.0, 0.0))).per_step() == {"wrench"}
+    assert ObservationNoise(0.1).per_step() == {"observation"}
+    # A steady push on top of a steady wind: the two forces add (a hovering quad at rest, the first period).
+    for push in ((0.0, 0.0, 0.0), (0.3, -0.2, 0.0)):
+        env = make_raw_env(disturbance=Disturbances(DrydenWind(mean_speed=5.0, direction=0.0, turbulence=False),
+                                                    ConstantWind(push)))
+        env.reset(options={"scenario": level_scenario()})
+        env.step(HOVER)
+        np.testing.assert_allclose(env.unwrapped._wrench[:3], np.array([0.6125, 0.0, 0.0]) + push, atol=1e-12)

@@ -36,7 +36,7 @@ from shiplanding_env.weather import (
     beaufort,
     wind_sea_height_period,
 )
-from shiplanding_env.wind import DrydenGust, WeatherWind, dryden_parameters
+from shiplanding_env.wind import GUST_STEP, WeatherWind, dryden_parameters, gust_samples
 from shiplanding_env.world import AIRFRAME_SLOTS, W_HS, W_SENSOR_KEY, W_TP
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "weather.md"
@@ -218,7 +218,7 @@ def test_wind_is_the_weathers_mean_at_flight_height_and_direction():
         weather = scenario.weather
         wind = WeatherWind()
         wind.reset(0, np.random.default_rng(100 + seed), scenario)
-        record = np.array([wind.wind(0, t) for t in times])
+        record = wind.wind_record(0, times)
         mean, speed = record.mean(axis=0), weather.wind_at(3.0)
         (sigma_u, _, sigma_w), (length_u, _, length_w) = weather.dryden(3.0)
         error_u = sigma_u * math.sqrt(2.0 * length_u / (speed * duration))
@@ -238,17 +238,19 @@ def test_wind_gusts_are_the_dryden_gusts_of_the_weathers_w20():
     weather = scenario.weather
     for altitude in (3.0, 12.0):
         rng = np.random.default_rng(11)
-        seed = copy.deepcopy(rng).integers(2**63)  # the one draw WeatherWind takes
+        key = int(copy.deepcopy(rng).integers(2**63)) >> 11  # the one draw WeatherWind takes: its top 52 bits
         wind = WeatherWind(altitude=altitude)
         wind.reset(2, rng, scenario)
         sigma, scale = dryden_parameters(weather.w20, altitude)
         np.testing.assert_array_equal(sigma, weather.dryden(altitude)[0])
         speed = weather.wind_at(altitude)
-        gust = DrydenGust(sigma, scale, max(speed, 1.0), np.random.Generator(np.random.PCG64(int(seed))))
+        samples = gust_samples(sigma, scale, max(speed, 1.0), key, 1600)
         c, s = math.cos(weather.direction), math.sin(weather.direction)
         axes = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         for t in (0.0, 0.37, 12.0, 75.5):
-            np.testing.assert_allclose(wind.wind(2, t), speed * axes[:, 0] + axes @ gust.at(t), rtol=0, atol=1e-12)
+            k, frac = int(t / GUST_STEP), t / GUST_STEP - int(t / GUST_STEP)
+            gust = (1.0 - frac) * samples[k] + frac * samples[k + 1]
+            np.testing.assert_allclose(wind.wind(2, t), speed * axes[:, 0] + axes @ gust, rtol=0, atol=1e-12)
         calm = WeatherWind(turbulence=False, altitude=altitude)
         calm.reset(0, np.random.default_rng(0), scenario)
         np.testing.assert_array_equal(calm.wind(0, 5.0), speed * axes[:, 0])
