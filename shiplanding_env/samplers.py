@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,6 +35,8 @@ from shiplanding_env.world import (
     set_component,
     world_size,
 )
+
+TWO_PI = 2.0 * math.pi
 
 
 class ScenarioSampler:
@@ -198,14 +201,18 @@ def _hover_start_from(u, distance=(2.0, 4.0)) -> dict:
     """:func:`_hover_start` from its 6 U(0, 1) draws ``u``: ``rng.uniform(low, high)`` is
     ``low + (high - low) * rng.random()``, so the numbers are the same. ``distance``: the range of the
     horizontal distance from the vessel, m (the paper suites' 2-4 m by default)."""
+    x, y, altitude, roll, pitch, yaw = _hover_start_numbers(u, distance)
+    return {"quad_position": (x, y, altitude), "quad_attitude": (roll, pitch, yaw)}
+
+
+def _hover_start_numbers(u, distance) -> tuple[float, ...]:
+    """``(x, y, altitude, roll, pitch, yaw)`` of :func:`_hover_start_from` (what the batched resets pack)."""
     near, far = distance
     distance, bearing, altitude = near + (far - near) * u[0], 2 * math.pi * u[1], 2.0 + (3.0 - 2.0) * u[2]
     roll, pitch = -0.05 + (0.05 - -0.05) * u[3], -0.05 + (0.05 - -0.05) * u[4]
     yaw = -math.pi / 6 + (math.pi / 6 - -math.pi / 6) * u[5]
-    return {
-        "quad_position": (float(distance * math.cos(bearing)), float(distance * math.sin(bearing)), float(altitude)),
-        "quad_attitude": (float(roll), float(pitch), float(yaw)),
-    }
+    return (float(distance * math.cos(bearing)), float(distance * math.sin(bearing)), float(altitude), float(roll),
+            float(pitch), float(yaw))
 
 
 class PaperSeaSampler(ScenarioSampler):
@@ -312,7 +319,10 @@ class SeaStateSampler(UniformScenarioSampler):
     axis to deck normal) describe the rolling deck at touchdown.
     """
 
-    queue_block = 1  # the vector env prepares one scenario ahead per env (a world is 25 + 18 M floats)
+    queue_block = 8
+    """Scenarios the vector env prepares ahead per env: 8, so that a fill's fixed cost (about 0.3 ms of numpy calls,
+    whatever its rows) is shared by 8 resets, while the queue stays 8 worlds of 40 + 18 M floats per env (40 MB at
+    N = 1024 and M = 32)."""
 
     def __init__(self, codes=(2, 3, 4), components: int = SEA_STATE_COMPONENTS, deck: str = "rao",
                  hull: str = "usv4") -> None:
@@ -350,39 +360,52 @@ class SeaStateSampler(UniformScenarioSampler):
         hull = "" if self.hull.name == "usv4" else f", hull={self.hull.name!r}"
         return f"SeaStateSampler(codes={self.codes}, components={self.components}, deck={self.deck!r}{hull})"
 
-    def _vessel(self, speed: float, heading: float) -> Vessel:
-        """The vessel at ``speed`` m/s on ``heading`` rad, with the pad and deck of :attr:`hull`."""
-        return Vessel(velocity=(float(speed * math.cos(heading)), float(speed * math.sin(heading))),
-                      deck_offset=self.hull.deck_height, deck_radius=self.hull.deck_radius,
+    def _vessel(self, vx: float, vy: float) -> Vessel:
+        """The vessel at the velocity (vx, vy) m/s, with the pad and deck of :attr:`hull`."""
+        return Vessel(velocity=(vx, vy), deck_offset=self.hull.deck_height, deck_radius=self.hull.deck_radius,
                       pad_radius=self.hull.pad_radius)
+
+    def _motion_rows(self, speeds, headings, starts, distance=(2.0, 4.0)) -> tuple[np.ndarray, np.ndarray]:
+        """The ``(n, 8)`` vessels (x0, y0, vx, vy, deck offset, deck radius, pad radius, heading) at ``speeds`` m/s
+        on ``headings`` rad, and the ``(n, 6)`` starts (x, y, lift, roll, pitch, yaw) of the six draws of each row
+        of ``starts``: the numbers of :class:`~shiplanding_env.sea.Vessel` (its velocity ``speed (cos, sin)
+        heading``, its :attr:`heading <shiplanding_env.sea.Vessel.heading>` the atan2 of it) and of
+        :func:`_hover_start_from`, in Python floats per row, as the objects compute them."""
+        hull = self.hull
+        vessels, out = np.empty((len(speeds), 8)), np.empty((len(speeds), 6))
+        for r, (speed, heading) in enumerate(zip(speeds.tolist(), headings.tolist())):
+            vx, vy = float(speed * math.cos(heading)), float(speed * math.sin(heading))
+            vessels[r] = (0.0, 0.0, vx, vy, hull.deck_height, hull.deck_radius, hull.pad_radius, math.atan2(vy, vx))
+            x, y, altitude, roll, pitch, yaw = _hover_start_numbers(starts[r], distance)
+            out[r] = (x, y, altitude - 2.0, roll, pitch, yaw)
+        return vessels, out
 
     def from_uniforms(self, u) -> Scenario:
         from shiplanding_env.spectra import SpectralComponents
 
         u = np.asarray(u, dtype=np.float64).reshape(1, self.draws)
         world, state = np.zeros((1, world_size(self.components))), np.zeros((1, 12))
-        parts = self._parts(u)
+        draws = self._parts(u)
         # The world (gear height 0, as DeckMotion packs it) and crest by the compiled code fill() runs.
-        crest = self._fill_rows(parts, 0.0, world, state, np.zeros(1, dtype=np.int64))[0]
+        crest = self._fill_rows(draws, 0.0, world, state, np.zeros(1, dtype=np.int64))[0]
         world = world[0]
         world[W_EPISODE_CREST] = 0.0
-        row, arrays = parts[0][0], parts[1]
-        vessel, start = row[4], row[5]
-        sea, weather = self._sea(row, SpectralComponents(*(a[0] for a in arrays)))
+        vessel = self._vessel(float(draws.vessels[0, 2]), float(draws.vessels[0, 3]))
+        sea, weather = self._sea(u[0], draws.labels[0], SpectralComponents(*(a[0] for a in draws.components)))
         remember_deck(sea, vessel, self._deck_model, DeckMotion.from_world(sea, vessel, self._deck_model, world),
                       crest)
-        x, y, lift = *start["quad_position"][:2], start["quad_position"][2] - 2.0  # U(0, 1)
+        x, y, lift, roll, pitch, yaw = draws.starts[0].tolist()  # lift U(0, 1)
         reference = crest + 1.0
         return Scenario(sea=sea, vessel=vessel, deck_model=self._deck_model, reference_altitude=reference,
-                        start=StartState(position=(x, y, reference + 0.5 + lift), attitude=start["quad_attitude"]),
+                        start=StartState(position=(x, y, reference + 0.5 + lift), attitude=(roll, pitch, yaw)),
                         weather=weather)
 
-    def _sea(self, row, components):
-        """``(sea, weather)`` of a row of :meth:`_parts` with its drawn ``components``: the spectral sea of the
-        row's code, Hs, Tp and mean direction, and no weather."""
+    def _sea(self, u, label, components):
+        """``(sea, weather)`` of a scenario of draws ``u`` with its ``label`` (:meth:`_parts`) and drawn
+        ``components``: the spectral sea of the label's code, Hs, Tp and mean direction, and no weather."""
         from shiplanding_env.spectra import SpectralSea, sea_state
 
-        code, hs, tp, drawn_direction = row[:4]
+        code, hs, tp, drawn_direction = label
         return SpectralSea(components, sea_state(code).spectrum(hs, tp, mean_direction=drawn_direction)), None
 
     def fill(self, uniforms, worlds, states, gear_height, indices) -> None:
@@ -398,21 +421,20 @@ class SeaStateSampler(UniformScenarioSampler):
             if not (fine[row] and WORLD["peak_heave_rate"](worlds[i]) <= 20.0):
                 self.from_uniforms(uniforms[i])
 
-    def _parts(self, u: np.ndarray):
-        """The scenarios of the rows of ``u`` (n, draws): ``([(code, hs, tp, drawn mean direction, vessel,
-        start)] per row, (kx, ky, amplitude, phase) (n, m) each)``, with the arithmetic of the generator calls
-        and objects they replace (``SeaStatePreset.sample_spectrum``, ``SeaSpectrum``, :func:`_hover_start`)."""
+    def _parts(self, u: np.ndarray) -> _Draws:
+        """The scenarios of the rows of ``u`` (n, draws) as arrays (:class:`_Draws`; a row's label is its code, Hs,
+        Tp and drawn mean direction), with the arithmetic of the generator calls and objects they replace
+        (``SeaStatePreset.sample_spectrum``, ``SeaSpectrum``, :func:`_hover_start`)."""
         from shiplanding_env.spectra import (
             DEFAULT_GAMMA,
             DEFAULT_SPREADING,
             SEA_STATES,
-            TWO_PI,
             components_from_uniform_rows,
             wrap_angle,
         )
 
         m, count = self.components, len(self.codes)
-        rows, seas = [], []
+        labels, seas = [], []
         drawn = 0.0 + (2 * math.pi - 0.0) * u[:, 1]  # rng.uniform(0, 2 pi): the mean direction
         wrapped = wrap_angle(drawn)  # what SeaSpectrum stores
         for r in range(u.shape[0]):
@@ -420,39 +442,49 @@ class SeaStateSampler(UniformScenarioSampler):
             preset = SEA_STATES[code]
             hs = float(preset.hs_range[0] + u[r, 2] * (preset.hs_range[1] - preset.hs_range[0]))
             tp = float(preset.tp_range[0] + u[r, 3] * (preset.tp_range[1] - preset.tp_range[0]))
-            speed = float(0.0 + (1.0 - 0.0) * u[r, 5 + 3 * m])
-            heading = float(0.0 + (2 * math.pi - 0.0) * u[r, 6 + 3 * m])
-            rows.append((code, hs, tp, float(drawn[r]), self._vessel(speed, heading),
-                         _hover_start_from(u[r, 7 + 3 * m:])))
+            labels.append((code, hs, tp, float(drawn[r])))
             seas.append((hs, tp, float(wrapped[r])))
         phase = 0.0 + (TWO_PI - 0.0) * u[:, 5 + 2 * m:5 + 3 * m]
         arrays = components_from_uniform_rows(seas, "jonswap", DEFAULT_GAMMA, DEFAULT_SPREADING, u[:, 5:5 + m],
                                               u[:, 5 + m:5 + 2 * m], phase)
-        return rows, arrays
+        speeds, headings = 0.0 + (1.0 - 0.0) * u[:, 5 + 3 * m], 0.0 + (2 * math.pi - 0.0) * u[:, 6 + 3 * m]
+        vessels, starts = self._motion_rows(speeds, headings, u[:, 7 + 3 * m:])
+        return _Draws(labels, np.array([s[:2] for s in seas]), vessels, starts, arrays)
 
-    def _fill_rows(self, parts, gear_height: float, worlds: np.ndarray, states: np.ndarray,
+    def _fill_rows(self, draws: _Draws, gear_height: float, worlds: np.ndarray, states: np.ndarray,
                    indices: np.ndarray) -> np.ndarray:
         """Write ``worlds[indices[r]]`` (with ``gear_height``) and ``states[indices[r]]`` of the scenario of row ``r``
-        of ``parts`` (:meth:`_parts`), compiled and in parallel (:mod:`shiplanding_env.sea_state_reset`); return
+        of ``draws`` (:meth:`_parts`), compiled and in parallel (:mod:`shiplanding_env.sea_state_reset`); return
         the crests."""
         from shiplanding_env import sea_state_reset as fast
 
-        rows, (kx, ky, amplitude, phase) = parts
+        kx, ky, amplitude, phase = draws.components
         rao = self.deck != "wave_slope"
         if rao and self._rao_tables is None:
             self._rao_tables = fast.response_tables(self._deck_model.rao_table(), dofs=self._deck_model.dofs)
         tables = self._rao_tables or fast.NO_TABLES
-        vessels = np.array([[*v.position, *v.velocity, v.deck_offset, v.deck_radius, v.pad_radius, v.heading]
-                            for _, _, _, _, v, _ in rows])
-        starts = np.array([[*s["quad_position"][:2], s["quad_position"][2] - 2.0, *s["quad_attitude"]]
-                           for *_, s in rows])
-        sea = np.array([[hs, tp] for _, hs, tp, *_ in rows])
-        crests = np.empty(len(rows))
-        fill = fast.compiled_rows(len(rows))
-        fill(indices, kx, ky, amplitude, phase, vessels, sea, starts, rao, *tables, float(gear_height),
-             CREST_HORIZON, 0.05, np.empty((len(rows), self.components, fast.response_width(tables))), worlds,
-             states, crests)
+        n = len(draws.labels)
+        crests = np.empty(n)
+        fill = fast.compiled_rows(n)
+        fill(indices, kx, ky, amplitude, phase, draws.vessels, draws.sea, draws.starts, rao, *tables,
+             float(gear_height), CREST_HORIZON, 0.05, np.empty((n, self.components, fast.response_width(tables))),
+             worlds, states, crests)
         return crests
+
+
+class _Draws(NamedTuple):
+    """The scenarios of a block of draws, as :meth:`SeaStateSampler._parts` makes them for the compiled fill."""
+
+    labels: list
+    """Per row, what the row's sea is built from (:meth:`SeaStateSampler._sea`)."""
+    sea: np.ndarray
+    """(n, 2): Hs and Tp of each row (the world's slots), m and s."""
+    vessels: np.ndarray
+    """(n, 8): x0, y0, vx, vy, deck offset, deck radius, pad radius, heading."""
+    starts: np.ndarray
+    """(n, 6): the quadrotor's x, y, lift above the start height, roll, pitch, yaw."""
+    components: tuple
+    """(kx, ky, amplitude, phase), (n, m) each."""
 
 
 DECK_HEIGHT = 0.40
@@ -707,28 +739,95 @@ class WeatherSampler(SeaStateSampler):
             swell = dataclasses.replace(swell, direction=weather.direction + low + (high - low) * float(u[3]))
         return dataclasses.replace(weather, swell=swell)
 
-    def _parts(self, u: np.ndarray):
-        """As :meth:`SeaStateSampler._parts`: ``([(force, hs, tp, weather, vessel, start)] per row, (kx, ky,
-        amplitude, phase) (n, m) each)``, Hs and Tp the weather's (the world's slots)."""
-        m = self.components
-        low, high = self.vessel_speed
-        rows, drawn = [], []
-        for r in range(u.shape[0]):
-            weather = self.weather(u[r])
-            components = weather.components_from_uniforms(u[r, 4:4 + 3 * m], m, WEATHER_MAX_WAVENUMBER)
-            speed = float(low + (high - low) * u[r, 4 + 3 * m])
-            heading = float(0.0 + (2 * math.pi - 0.0) * u[r, 5 + 3 * m])
-            force = self.forces[min(int(u[r, 0] * len(self.forces)), len(self.forces) - 1)]
-            rows.append((force, weather.hs, weather.tp, weather, self._vessel(speed, heading),
-                         _hover_start_from(u[r, 6 + 3 * m:], self.start_distance)))
-            drawn.append((components.kx, components.ky, components.amplitude, components.phase))
-        return rows, tuple(np.array([d[i] for d in drawn]) for i in range(4))
+    def _parts(self, u: np.ndarray) -> _Draws:
+        """As :meth:`SeaStateSampler._parts` (a row's label is its Beaufort force), Hs and Tp the weather's (the
+        world's slots): the numbers of :meth:`weather` and :meth:`Weather.components_from_uniforms
+        <shiplanding_env.weather.Weather.components_from_uniforms>` without their objects, bit for bit
+        (:meth:`_seas`), the components of every row that splits them alike drawn in one call per sea."""
+        from shiplanding_env.spectra import components_from_uniform_rows
 
-    def _sea(self, row, components):
-        """The :class:`~shiplanding_env.weather.WeatherSea` of the row's weather, and the weather."""
+        m = self.components
+        labels, seas = self._seas(u)
+        kx, ky, amplitude, phase = (np.empty((u.shape[0], m)) for _ in range(4))
+        for counts in sorted({row[2] for row in seas}):
+            rows = [r for r, row in enumerate(seas) if row[2] == counts]
+            first, parts = 4, []
+            for sea, n in enumerate(counts):
+                draws = u[rows, first:first + 3 * n]
+                first += 3 * n
+                spectra = [seas[r][3][sea] for r in rows]
+                parts.append(components_from_uniform_rows(
+                    [spectrum[:3] for spectrum in spectra], "jonswap", [spectrum[4] for spectrum in spectra],
+                    spectra[0][3], draws[:, :n], draws[:, n:2 * n], TWO_PI * draws[:, 2 * n:],
+                    [spectrum[5] for spectrum in spectra]))
+            for out, arrays in zip((kx, ky, amplitude, phase), zip(*parts)):
+                out[rows] = np.concatenate(arrays, axis=1)
+        low, high = self.vessel_speed
+        vessels, starts = self._motion_rows(low + (high - low) * u[:, 4 + 3 * m],
+                                            0.0 + (2 * math.pi - 0.0) * u[:, 5 + 3 * m], u[:, 6 + 3 * m:],
+                                            self.start_distance)
+        return _Draws(labels, np.array([row[:2] for row in seas]), vessels, starts, (kx, ky, amplitude, phase))
+
+    def _seas(self, u: np.ndarray) -> tuple[list, list]:
+        """Per row of ``u``: its force, and ``(hs, tp, counts, spectra)``: the weather's Hs and Tp, the split of the
+        components between its seas (:meth:`Weather.component_counts
+        <shiplanding_env.weather.Weather.component_counts>`) and, for each of :meth:`Weather.spectra
+        <shiplanding_env.weather.Weather.spectra>`, ``(hs, tp, mean direction, spreading, gamma, band)`` as that
+        :class:`~shiplanding_env.spectra.SeaSpectrum` holds them and :meth:`Weather.band
+        <shiplanding_env.weather.Weather.band>` gives.
+
+        The same functions in the same order as the objects call them (the CEM relation, DNV's gamma, the
+        directions wrapped once by the Weather or Swell and once by the SeaSpectrum), so every number is theirs;
+        a scenario's checks were made for the whole range of draws when the sampler was built (the Weather is
+        still built, and refuses, for a world :meth:`fill` finds out of range)."""
+        from shiplanding_env.spectra import DEFAULT_GAMMA, density_rows, dnv_gamma, wrap_angle
+        from shiplanding_env.weather import WIND_SEA_SPREADING, cem_relation, split_components, synthesis_band
+
+        count, m = len(self.presets), self.components
+        choice = [min(int(x * count), count - 1) for x in u[:, 0].tolist()]
+        wind = wrap_angle(-math.pi + TWO_PI * u[:, 2])  # Weather.direction
+        wind_sea = wrap_angle(wind).tolist()  # its wind sea's mean direction
+        swell = self.swell
+        if swell is not None:
+            if self.swell_offset is None:
+                swell_direction = [swell.direction] * u.shape[0]
+            else:
+                offset_low, offset_high = self.swell_offset
+                swell_direction = wrap_angle(wind + offset_low + (offset_high - offset_low) * u[:, 3]).tolist()
+            swell_direction = wrap_angle(np.array(swell_direction)).tolist()  # the swell SeaSpectrum's
+            swell_gamma = DEFAULT_GAMMA if swell.gamma is None else swell.gamma
+            swell_band = synthesis_band(swell.tp, WEATHER_MAX_WAVENUMBER)
+        labels, seas = [], []
+        for r, (p, x) in enumerate(zip(choice, u[:, 1].tolist())):
+            preset = self.presets[p]
+            low, high = preset.u10_range
+            hs, tp = cem_relation(float(low + x * (high - low)), preset.fetch, preset.duration)
+            band = synthesis_band(tp, WEATHER_MAX_WAVENUMBER)
+            rows = [(hs, tp, wind_sea[r], WIND_SEA_SPREADING, dnv_gamma(hs, tp), band)]
+            if swell is not None:
+                rows.append((swell.hs, swell.tp, swell_direction[r], swell.spreading, swell_gamma, swell_band))
+            labels.append(self.forces[p])
+            seas.append(rows)
+        # Weather.hs: 4 sqrt(m0), the seas' m0 = Hs^2 / 16 added; Weather.tp: with a swell, that of the sea whose
+        # peak frequency has the higher summed density (the wind sea's on a tie), so the densities at both peaks.
+        if swell is None:
+            return labels, [(4.0 * math.sqrt(sum([row[0][0] ** 2 / 16.0])), row[0][1], (m,), tuple(row))
+                            for row in seas]
+        peaks = [sum(density_rows(np.array([[TWO_PI / row[p][1]] for row in seas]), [row[s][:2] for row in seas],
+                                   "jonswap", [row[s][4] for row in seas])[:, 0] for s in range(2))
+                 for p in range(2)]
+        out = []
+        for row, at_wind, at_swell in zip(seas, *(peak.tolist() for peak in peaks)):
+            weights = [sea[0] ** 2 / 16.0 for sea in row]
+            out.append((4.0 * math.sqrt(sum(weights)), row[1][1] if at_swell > at_wind else row[0][1],
+                        split_components(weights, m), tuple(row)))
+        return labels, out
+
+    def _sea(self, u, label, components):
+        """The :class:`~shiplanding_env.weather.WeatherSea` of the weather of draws ``u``, and the weather."""
         from shiplanding_env.weather import WeatherSea
 
-        weather = row[3]
+        weather = self.weather(u)
         return WeatherSea(components, weather.spectra()[0], weather), weather
 
 

@@ -107,7 +107,7 @@ def pierson_moskowitz(omega, hs: float, tp: float):
     Returns a float for a scalar ``omega``, else an array of its shape.
     """
     hs, tp, w = _positive("hs", hs, "m"), _positive("tp", tp, "s"), _omega_array(omega)
-    out = _density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "pierson-moskowitz", 1.0).reshape(w.shape)
+    out = density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "pierson-moskowitz", 1.0).reshape(w.shape)
     return out if out.ndim else float(out)
 
 
@@ -125,7 +125,7 @@ def jonswap(omega, hs: float, tp: float, gamma: float = DEFAULT_GAMMA):
     if not GAMMA_RANGE[0] <= gamma <= GAMMA_RANGE[1]:
         raise ValueError(f"gamma must be in [{GAMMA_RANGE[0]:g}, {GAMMA_RANGE[1]:g}] (DNV-RP-C205), got {gamma!r}")
     hs, tp, w = _positive("hs", hs, "m"), _positive("tp", tp, "s"), _omega_array(omega)
-    out = _density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "jonswap", gamma).reshape(w.shape)
+    out = density_rows(w.reshape(1, -1), [(hs, tp, 0.0)], "jonswap", gamma).reshape(w.shape)
     return out if out.ndim else float(out)
 
 
@@ -415,34 +415,36 @@ class SeaSpectrum:
         return tuple(array[0] for array in rows)
 
 
-def components_from_uniform_rows(seas, kind: str, gamma: float, spreading: float | None, u_frequency: np.ndarray,
-                                 u_direction: np.ndarray, phase: np.ndarray, band: tuple[float, float] = DEFAULT_BAND,
+def components_from_uniform_rows(seas, kind: str, gamma, spreading: float | None, u_frequency: np.ndarray,
+                                 u_direction: np.ndarray, phase: np.ndarray, band=DEFAULT_BAND,
                                  rescale: bool = True):
     """:meth:`SeaSpectrum.components_from_uniforms` for many spectra of one kind at once: row ``i`` of the
     ``(n, m)`` draws with ``seas[i] = (hs, tp, mean_direction)``; returns ``(kx, ky, amplitude, phase)``, each
-    ``(n, m)``.
+    ``(n, m)``. ``gamma`` is one JONSWAP gamma for every row or a sequence of one per row, ``band`` one
+    ``(low, high)`` or a sequence of one per row (a weather's seas differ in both).
 
-    The native vector env's sea-state resets call it for every env that restarts in a step, so its numpy
-    work is one call per operation, not one per env. Every row gets the operations of a one-row call in the
-    same order (the scalars of a row in Python floats, the arrays elementwise), so a row is the one-row
+    The native vector env's sea-state and weather resets call it for every env that restarts in a step, so its
+    numpy work is one call per operation, not one per env. Every row gets the operations of a one-row call in
+    the same order (the scalars of a row in Python floats, the arrays elementwise), so a row is the one-row
     call's bit for bit (``tests/test_spectra.py``).
     """
-    lo, hi = band
     n, m = u_frequency.shape
+    bands = [band] * n if _is_pair(band) else list(band)
     wp = np.array([[TWO_PI / tp] for _, tp, _ in seas])  # SeaSpectrum.peak_frequency
-    d_omega = np.array([[(hi - lo) * w[0] / m] for w in wp])
-    omega = lo * wp + (np.arange(m) + u_frequency) * d_omega
+    d_omega = np.array([[(hi - lo) * w[0] / m] for w, (lo, hi) in zip(wp, bands)])
+    omega = np.array([[lo] for lo, _ in bands]) * wp + (np.arange(m) + u_frequency) * d_omega
     if spreading is None:
         direction = np.repeat(np.array([[d] for _, _, d in seas]), m, axis=1)
     else:
         direction = wrap_angle(np.array([[d] for _, _, d in seas]) + _cos2s_inverse_cdf(u_direction, spreading))
-    density = _density_rows(omega, seas, kind, gamma)
+    density = density_rows(omega, seas, kind, gamma)
     amplitude = np.sqrt(2.0 * density * d_omega)
     underflows = np.flatnonzero(~(amplitude > 0.0).all(axis=1))
     if len(underflows):
         i = underflows[0]
-        raise ValueError(f"band {band!r} (multiples of omega_p) reaches frequencies where S(omega) underflows "
-                         f"to 0 (omega = {omega[i][amplitude[i] <= 0.0][0]:.4g} rad/s); use a band nearer the peak")
+        raise ValueError(f"band {tuple(bands[i])!r} (multiples of omega_p) reaches frequencies where S(omega) "
+                         f"underflows to 0 (omega = {omega[i][amplitude[i] <= 0.0][0]:.4g} rad/s); use a band "
+                         f"nearer the peak")
     if rescale:  # to SeaSpectrum.m0 = Hs^2 / 16; the sum over axis 1 is np.sum of each (contiguous) row alone
         power = 0.5 * np.sum(amplitude**2, axis=1)
         amplitude *= np.array([[math.sqrt(hs**2 / 16.0 / total)] for (hs, _, _), total in zip(seas, power)])
@@ -461,9 +463,15 @@ def components_from_uniform_rows(seas, kind: str, gamma: float, spreading: float
     return kx, ky, amplitude, phase
 
 
-def _density_rows(omega: np.ndarray, seas, kind: str, gamma: float) -> np.ndarray:
-    """``S(omega)`` of each row of ``omega`` (n, m) for its sea ``seas[i] = (hs, tp, ...)``: the formulas of
-    :func:`pierson_moskowitz` and :func:`jonswap` (which call it for one row), without their validation."""
+def _is_pair(band) -> bool:
+    """Whether ``band`` is one ``(low, high)`` rather than a sequence of them."""
+    return len(band) == 2 and all(isinstance(b, numbers.Real) for b in band)
+
+
+def density_rows(omega: np.ndarray, seas, kind: str, gamma) -> np.ndarray:
+    """``S(omega)`` of each row of ``omega`` (n, m) for its sea ``seas[i] = (hs, tp, ...)`` and JONSWAP ``gamma``
+    (one for all rows or one per row): the formulas of :func:`pierson_moskowitz` and :func:`jonswap` (which call
+    it for one row), without their validation."""
     wp = np.array([[TWO_PI / tp] for _, tp, *_ in seas])
     out = np.zeros_like(omega)
     pos = omega > 0.0
@@ -475,9 +483,11 @@ def _density_rows(omega: np.ndarray, seas, kind: str, gamma: float) -> np.ndarra
     out[pos] = pm[pos]
     if kind == "pierson-moskowitz":
         return out
+    gammas = [gamma] * len(seas) if isinstance(gamma, numbers.Real) else list(gamma)
     sigma = np.where(omega <= wp, 0.07, 0.09)
     r = np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
-    return (1.0 - 0.287 * math.log(gamma)) * out * gamma**r
+    # A row's gamma as a (1, 1) array: gamma ** r is then the scalar's, element for element (tests/test_spectra.py).
+    return (np.array([[1.0 - 0.287 * math.log(g)] for g in gammas]) * out) * np.array([[g] for g in gammas]) ** r
 
 
 @dataclass(frozen=True, repr=False)

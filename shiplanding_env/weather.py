@@ -138,8 +138,9 @@ def friction_velocity(u10: float) -> float:
     return math.sqrt(DRAG_BASE + DRAG_SLOPE * u10) * u10
 
 
-def _relation(u10: float, fetch: float | None, duration: float | None) -> tuple[float, float]:
-    """``(Hm0, Tp)`` of the CEM relation, unchecked (arguments already validated); ``(0, 0)`` in a calm.
+def cem_relation(u10: float, fetch: float | None, duration: float | None) -> tuple[float, float]:
+    """``(Hm0, Tp)`` of the CEM relation, unchecked (arguments already validated, as a :class:`Weather`'s are);
+    ``(0, 0)`` in a calm. :func:`wind_sea_height_period` is the checked form.
 
     The dimensionless fetch is the smaller of the fetch's and the duration's equivalent (the sea is limited
     by whichever runs out first); each of height and period is capped at its fully developed value."""
@@ -174,7 +175,7 @@ def wind_sea_height_period(u10: float, fetch: float | None = None,
     where = f"u10={u10:g} m/s, fetch={fetch!r} m, duration={duration!r} s"
     if u10 == 0.0:
         raise ValueError(f"u10 = 0 m/s raises no wind sea (Hs = 0); {where}")
-    hs, tp = _relation(u10, fetch, duration)
+    hs, tp = cem_relation(u10, fetch, duration)
     if tp < TP_RANGE[0]:
         raise ValueError(f"the wind sea of {where} has tp = {tp:.3g} s < {TP_RANGE[0]:g} s (SeaSpectrum's "
                          f"least): too short a fetch or duration, or too light a wind, for a gravity-wave sea")
@@ -202,6 +203,43 @@ def _max_wavenumber(value) -> float | None:
 
 def _direction(name: str, value) -> float:
     return float(wrap_angle(_real(name, value, "a finite angle in rad")))
+
+
+
+def synthesis_band(tp: float, max_wavenumber: float | None) -> tuple[float, float]:
+    """:meth:`Weather.band` of a sea of peak period ``tp`` s: the default band (0.5-4 omega_p), its top lowered to
+    ``sqrt(g k_max) / omega_p`` when ``max_wavenumber`` (rad/m, already checked) is given. ValueError if that
+    would cut the band below the peak."""
+    low, high = DEFAULT_BAND
+    if max_wavenumber is None:
+        return low, high
+    top = math.sqrt(GRAVITY * max_wavenumber) / (TWO_PI / tp)
+    if not top > 1.0:
+        raise ValueError(f"max_wavenumber = {max_wavenumber!r} rad/m cuts the band of the sea of tp = "
+                         f"{tp:.3g} s below its peak ({top:.3g} omega_p); no sea of this weather "
+                         f"can be drawn with waves no shorter than that")
+    return low, min(high, top)
+
+
+def split_components(weights, m: int) -> tuple[int, ...]:
+    """:meth:`Weather.component_counts` of seas of variances ``weights`` (m^2): ``m`` components in proportion
+    to them, each at least :data:`MIN_COMPONENTS_PER_SEA`, the rounding by largest remainder, ties to the
+    earlier sea (``m`` already checked)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    counts = np.zeros(len(weights), dtype=int)
+    free = np.ones(len(weights), dtype=bool)
+    while True:  # seas whose share is below the least get the least; the rest share what is left
+        left = m - MIN_COMPONENTS_PER_SEA * int((~free).sum())
+        share = np.where(free, left * weights / weights[free].sum(), 0.0)
+        low = free & (share < MIN_COMPONENTS_PER_SEA)
+        if not low.any():
+            break
+        counts[low], free[low] = MIN_COMPONENTS_PER_SEA, False
+    counts[free] = np.floor(share[free]).astype(int)
+    remainder = np.where(free, share - np.floor(share), -1.0)
+    for i in np.argsort(-remainder, kind="stable")[: m - int(counts.sum())]:
+        counts[i] += 1
+    return tuple(int(c) for c in counts)
 
 
 @dataclass(frozen=True)
@@ -366,21 +404,7 @@ class Weather:
         if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < least:
             raise ValueError(f"number of components m must be an int >= {least} ({MIN_COMPONENTS_PER_SEA} per "
                              f"sea, {len(seas)} seas), got {m!r}")
-        weights = np.array([s.m0 for s in seas])
-        counts = np.zeros(len(seas), dtype=int)
-        free = np.ones(len(seas), dtype=bool)
-        while True:  # seas whose share is below the least get the least; the rest share what is left
-            left = int(m) - MIN_COMPONENTS_PER_SEA * int((~free).sum())
-            share = np.where(free, left * weights / weights[free].sum(), 0.0)
-            low = free & (share < MIN_COMPONENTS_PER_SEA)
-            if not low.any():
-                break
-            counts[low], free[low] = MIN_COMPONENTS_PER_SEA, False
-        counts[free] = np.floor(share[free]).astype(int)
-        remainder = np.where(free, share - np.floor(share), -1.0)
-        for i in np.argsort(-remainder, kind="stable")[: int(m) - int(counts.sum())]:
-            counts[i] += 1
-        return tuple(int(c) for c in counts)
+        return split_components([s.m0 for s in seas], int(m))
 
     @property
     def tp(self) -> float:
@@ -400,16 +424,7 @@ class Weather:
         (:data:`shiplanding_env.spectra.DEFAULT_BAND`, 0.5-4), its top lowered, when ``max_wavenumber``
         (rad/m) is given, to the frequency ``sqrt(g k_max)`` of the shortest wave wanted. ValueError if that
         would cut the band below the sea's peak."""
-        low, high = DEFAULT_BAND
-        max_wavenumber = _max_wavenumber(max_wavenumber)
-        if max_wavenumber is None:
-            return low, high
-        top = math.sqrt(GRAVITY * max_wavenumber) / sea.peak_frequency
-        if not top > 1.0:
-            raise ValueError(f"max_wavenumber = {max_wavenumber!r} rad/m cuts the band of the sea of tp = "
-                             f"{sea.tp:.3g} s below its peak ({top:.3g} omega_p); no sea of this weather "
-                             f"can be drawn with waves no shorter than that")
-        return low, min(high, top)
+        return synthesis_band(sea.tp, _max_wavenumber(max_wavenumber))
 
     def component_bounds(self, m: int = DEFAULT_COMPONENTS,
                          max_wavenumber: float | None = None) -> tuple[tuple[float, float], ...]:
@@ -591,7 +606,7 @@ class WeatherPreset:
     def wind_sea_ranges(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """``((hs_low, hs_high), (tp_low, tp_high))`` of the wind seas of this preset's ends, m and s (0 for a
         zero wind)."""
-        ends = [_relation(u, self.fetch, self.duration) for u in self.u10_range]
+        ends = [cem_relation(u, self.fetch, self.duration) for u in self.u10_range]
         return (ends[0][0], ends[1][0]), (ends[0][1], ends[1][1])
 
     def sample(self, rng, *, direction: float | None = None, swell: Swell | None = None) -> Weather:
@@ -653,13 +668,13 @@ def by_sea_state(code: int, fetch: float | None = OPEN_OCEAN, duration: float | 
     """
     preset = sea_state(code)
     fetch, duration = _limit("fetch", fetch, "m"), _limit("duration", duration, "s")
-    top = _relation(MAX_WIND, fetch, duration)[0]
+    top = cem_relation(MAX_WIND, fetch, duration)[0]
     low, high = preset.hs_range
     if top < high:
         raise ValueError(f"sea state {preset.code} (Hs {low:g}-{high:g} m) needs a wind sea of Hs {high:g} m, but "
                          f"{MAX_WIND:g} m/s over fetch={fetch!r} m, duration={duration!r} s raises only "
                          f"{top:.3g} m")
-    u10 = tuple(float(brentq(lambda u, target=h: _relation(u, fetch, duration)[0] - target, 0.0, MAX_WIND,
+    u10 = tuple(float(brentq(lambda u, target=h: cem_relation(u, fetch, duration)[0] - target, 0.0, MAX_WIND,
                              xtol=1e-10)) for h in (low, high))
     return WeatherPreset(f"WMO sea state {preset.code} ({preset.description})", u10, fetch, duration)
 

@@ -217,6 +217,26 @@ def test_many_seas_at_once_are_each_sea_drawn_alone(kind, spreading):
     np.testing.assert_array_equal(one.kx, spectra[0].components_from_uniforms(*u)[0])
 
 
+
+def test_many_seas_with_a_gamma_and_band_each_are_each_sea_drawn_alone():
+    """A weather's seas differ in gamma and band row by row: with one of each per row, a row is still the sea its
+    own gamma and band make alone, bit for bit."""
+    rng = np.random.default_rng(4)
+    m, n = 24, 30
+    spectra = [SeaSpectrum(rng.uniform(0.5, 2.5), rng.uniform(6.0, 15.0), gamma=rng.uniform(1.0, 5.0),
+                           mean_direction=rng.uniform(-4.0, 4.0)) for _ in range(n)]
+    bands = [(0.5, rng.uniform(2.0, 4.0)) for _ in range(n)]
+    u_frequency, u_direction, phase = rng.random((n, m)), rng.random((n, m)), rng.uniform(0.0, 2 * math.pi, (n, m))
+    rows = components_from_uniform_rows([(s.hs, s.tp, s.mean_direction) for s in spectra], "jonswap",
+                                        [s.gamma for s in spectra], 10.0, u_frequency, u_direction, phase, bands)
+    for i, spectrum in enumerate(spectra):
+        alone = spectrum.components_from_uniforms(u_frequency[i].copy(), u_direction[i].copy(), phase[i].copy(),
+                                                  bands[i])
+        for batched, single in zip(rows, alone):
+            np.testing.assert_array_equal(batched[i], single)
+    assert not np.array_equal(rows[2][0], components_from_uniform_rows(
+        [(spectra[0].hs, spectra[0].tp, 0.0)], "jonswap", 3.3, 10.0, u_frequency[:1], u_direction[:1], phase[:1])[2][0])
+
 def test_breaking_check_per_component():
     spectrum = SeaSpectrum(4.0, 6.0)  # Hs / lambda_p = 0.071, a steep but possible sea
     assert spectrum.steepness < BREAKING_STEEPNESS

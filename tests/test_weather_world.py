@@ -37,7 +37,7 @@ from shiplanding_env.weather import (
     wind_sea_height_period,
 )
 from shiplanding_env.wind import GUST_STEP, WeatherWind, dryden_parameters, gust_samples
-from shiplanding_env.world import AIRFRAME_SLOTS, W_HS, W_SENSOR_KEY, W_TP
+from shiplanding_env.world import AIRFRAME_SLOTS, W_HS, W_SENSOR_KEY, W_TP, world_size
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "weather.md"
 DECK_WORLD = dict(scenario_sampler="weather", observation="deck", disturbance="weather-wind",
@@ -109,6 +109,31 @@ def test_the_sea_is_drawn_by_the_weathers_draw_components():
     rng.random(4)
     np.testing.assert_array_equal(scenario.sea.arrays.kx, scenario.weather.draw_components(32, rng).kx)
 
+
+
+@pytest.mark.parametrize("sampler", [
+    WeatherSampler(forces=(3, 4, 5, 6), fetch=COASTAL, deck="rao6"),
+    WeatherSampler(forces=(5, 7), swell=Swell(1.0, 10.0), swell_offset=(0.0, math.pi), components=40),
+    WeatherSampler(forces=4, swell=Swell(0.8, 8.0, spreading=None, gamma=2.0), components=24, hull="workboat12"),
+], ids=["coastal", "swell-offset", "long-crested-swell"])
+def test_a_block_of_weather_draws_is_each_scenario_drawn_alone(sampler):
+    """The vector env fills a block of scenarios in one call, the numbers of the Weather and its seas without the
+    objects: each row's world is the one its Scenario packs (its weather's Hs and Tp, its sea drawn by the
+    weather), bit for bit; with a swell the rows split their components in several ways, and each is kept."""
+    rng = np.random.default_rng(11)
+    n = 60
+    u = rng.random((n, sampler.draws))
+    worlds, states = np.zeros((n, world_size(sampler.max_components))), np.zeros((n, 12))
+    sampler.fill(u, worlds, states, 0.07, np.arange(n))
+    splits = set()
+    for r in range(n):
+        scenario = sampler.from_uniforms(u[r])
+        weather = sampler.weather(u[r])
+        assert scenario.weather == weather and (worlds[r, W_HS], worlds[r, W_TP]) == (weather.hs, weather.tp)
+        np.testing.assert_array_equal(worlds[r], scenario.world_array(0.07))
+        np.testing.assert_array_equal(states[r], scenario.initial_state())
+        splits.add(weather.component_counts(sampler.components))
+    assert len(splits) > 1 or sampler.swell is None
 
 @pytest.mark.parametrize("direction", [0.0, 2.0, -2.5])
 def test_wind_sea_travels_along_the_wind(direction):
