@@ -180,7 +180,11 @@ work[GUST + 4:GUST + 7]; the three forming filters' states (2 each) in work[GUST
 (b0, b1, b2, a1, a2 each) in work[GUST + 13:GUST + 28]; work[GUST + 28:GUST + 31]: the wind velocity (scratch)."""
 _GUST_PREV, _GUST_NEXT, _GUST_STATE, _GUST_COEFF, _GUST_WIND = GUST + 1, GUST + 4, GUST + 7, GUST + 13, GUST + 28
 GUST_SIZE = 31
-WORK_SIZE = GUST + GUST_SIZE
+SENSOR_BIAS = GUST + GUST_SIZE
+"""work[SENSOR_BIAS]: the sensor key whose constant biases work[SENSOR_BIAS + 1:SENSOR_BIAS + 1 + SENSOR_FIELDS] hold,
+each field's bias level times its normal (NaN: none yet this episode). The sensor observation draws them once
+per episode instead of once per observation: the same numbers."""
+WORK_SIZE = SENSOR_BIAS + 1 + SENSOR_FIELDS
 """Scratch floats each compiled step needs (kept by the caller, so the step allocates nothing), and the few
 that carry over from one step to the next (the peak cache, the noise counter, the rotors' state, the contact
 anchor)."""
@@ -554,6 +558,7 @@ def start_episode(work):
     for i in range(ANCHOR, ANCHOR + 12):
         work[i] = math.nan
     work[GUST] = math.nan
+    work[SENSOR_BIAS] = math.nan
 
 
 @numba.njit(**_JIT)
@@ -801,18 +806,24 @@ def _observe_sensors(x, t, world, model, low, high, obs, work):
         late_heave, late_rate, late_roll, late_pitch, clearance,
     )
     key = np.uint64(world[W_SENSOR_KEY])
-    hashed, hashed_bias = _splitmix64(key), _splitmix64(key ^ _BIAS_SALT)
+    hashed = _splitmix64(key)
+    if not work[SENSOR_BIAS] == world[W_SENSOR_KEY]:  # the episode's biases, drawn at its first observation
+        hashed_bias = _splitmix64(key ^ _BIAS_SALT)
+        for i in range(SENSOR_FIELDS):
+            bias = model[M_SENSOR_BIAS + i]
+            work[SENSOR_BIAS + 1 + i] = bias * _hashed_normal(hashed_bias, np.uint64(i)) if bias > 0.0 else 0.0
+        work[SENSOR_BIAS] = world[W_SENSOR_KEY]
     sample = work[NOISE_COUNT]
     work[NOISE_COUNT] = sample + 1.0
     base = np.uint64(sample) * np.uint64(NOISE_STRIDE)
     two_pi = 2.0 * math.pi
     for i in range(len(values)):
         value = values[i]
-        noise, bias = model[M_SENSOR_NOISE + i], model[M_SENSOR_BIAS + i]
+        noise = model[M_SENSOR_NOISE + i]
         if noise > 0.0:
             value += noise * _hashed_normal(hashed, base + np.uint64(i))
-        if bias > 0.0:
-            value += bias * _hashed_normal(hashed_bias, np.uint64(i))
+        if model[M_SENSOR_BIAS + i] > 0.0:
+            value += work[SENSOR_BIAS + 1 + i]
         if i == 8:  # yaw, wrapped after the noise
             value = (value + math.pi) % two_pi - math.pi
         obs[i] = min(max(value, low[i]), high[i])
