@@ -11,6 +11,7 @@ from shiplanding_env import world as W
 from shiplanding_env.dynamics import ATTITUDE, PITCH, POSITION, ROLL, VELOCITY, VZ, rotation_matrix
 from shiplanding_env.params import QuadrotorParams
 from shiplanding_env.scenario import Scenario
+from shiplanding_env.sea import DeckMotion
 
 
 @dataclass(frozen=True)
@@ -134,7 +135,13 @@ def landing_report(state: np.ndarray, time: float, scenario: Scenario,
                    params: QuadrotorParams,
                    thresholds: SuccessThresholds = SuccessThresholds()) -> Landing:
     """The :class:`Landing` of a quadrotor in ``state`` touching the deck at ``time``."""
-    deck = scenario.deck
+    return deck_landing(state, time, scenario.deck, scenario.vessel.pad_radius, params, thresholds)
+
+
+def deck_landing(state: np.ndarray, time: float, deck: DeckMotion, pad_radius: float, params: QuadrotorParams,
+                 thresholds: SuccessThresholds = SuccessThresholds()) -> Landing:
+    """:func:`landing_report` from the episode's deck motion and pad radius alone (a
+    :meth:`DeckMotion.of_world <shiplanding_env.sea.DeckMotion.of_world>` will do: no Scenario needed)."""
     motion = deck.motion(time)
     heave_rate, roll, pitch, roll_rate, pitch_rate = motion[1], motion[3], motion[4], motion[5], motion[6]
     pad_xy, pad_velocity = motion[7:9], motion[9:11]
@@ -143,7 +150,7 @@ def landing_report(state: np.ndarray, time: float, scenario: Scenario,
     offset = float(np.hypot(*(gear_point[:2] - pad_xy)))
     relative_xy = state[VELOCITY][:2] - pad_velocity
     tilt = tilt_angle(state[ROLL], state[PITCH])
-    if deck.deck.kind == W.DECK_POINT_FLOAT:
+    if deck.kind == W.DECK_POINT_FLOAT:
         impact_velocity = float(state[VZ] - deck.heave_rate(time))
         relative_tilt = tilt
     else:
@@ -151,7 +158,7 @@ def landing_report(state: np.ndarray, time: float, scenario: Scenario,
         deck_point_velocity = _deck_point_velocity(deck, time, gear_point)
         impact_velocity = float(np.dot(state[VELOCITY] - deck_point_velocity, normal))
         relative_tilt = float(math.acos(min(1.0, max(-1.0, float(np.dot(body_z, normal))))))
-    on_pad = offset <= scenario.vessel.pad_radius
+    on_pad = offset <= pad_radius
     success = (on_pad and abs(impact_velocity) <= thresholds.max_impact_speed
                and tilt <= thresholds.max_tilt
                and (thresholds.max_relative_tilt is None or relative_tilt <= thresholds.max_relative_tilt))
@@ -185,7 +192,7 @@ def _deck_point_velocity(deck, time: float, point: np.ndarray, h: float = 1e-6) 
     Six dofs: the rigid hull's, ``v_pad + omega x r`` (:func:`_rigid_deck_point_velocity`), whose
     horizontal part also turns with the yaw rate.
     """
-    if deck.deck.kind == W.DECK_LINEAR_RESPONSE and int(deck.world[W.W_DECK_DOFS]) == W.DECK_SIX_DOFS:
+    if deck.kind == W.DECK_LINEAR_RESPONSE and int(deck.world[W.W_DECK_DOFS]) == W.DECK_SIX_DOFS:
         return _rigid_deck_point_velocity(deck, time, point)
     pad0 = np.array(deck.pad_position(time))
     dx, dy = point[:2] - pad0

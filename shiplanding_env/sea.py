@@ -438,6 +438,17 @@ class DeckMotion:
         motion._set(sea, vessel, deck, world)
         return motion
 
+    @classmethod
+    def of_world(cls, world: np.ndarray) -> DeckMotion:
+        """The deck motion of a packed world alone, with no Sea, Vessel or DeckModel objects (``sea``, ``vessel``
+        and ``deck`` are None): every evaluation reads only the world, so it gives the numbers of the deck motion
+        the world was packed from; :attr:`wave` and :attr:`rate` need the sea and raise. What the native vector
+        env reports a touchdown with when the episode's Scenario was never built."""
+        motion = cls.__new__(cls)
+        motion.sea = motion.vessel = motion.deck = None
+        motion.world, motion._motion, motion._functions = world, np.zeros(W.DECK_MOTION_SIZE), None
+        return motion
+
     def _set(self, sea: Sea, vessel: Vessel, deck: DeckModel, world: np.ndarray) -> None:
         self.sea, self.vessel, self.deck, self.world = sea, vessel, deck, world
         self._motion = np.zeros(W.DECK_MOTION_SIZE)
@@ -453,6 +464,8 @@ class DeckMotion:
     @property
     def wave(self) -> MonochromaticWave:
         """The dominant wave component (the only one in the paper's sea)."""
+        if self.sea is None:
+            raise ValueError("this DeckMotion was made from a world alone (DeckMotion.of_world): it has no Sea")
         return self.sea.dominant()
 
     @property
@@ -468,7 +481,7 @@ class DeckMotion:
     @property
     def crest_height(self) -> float:
         """Highest deck height, ``deck_offset + sum_j A_j`` (the MWH plus the deck offset)."""
-        return self.vessel.deck_offset + float(self.world[W.W_CREST])
+        return float(self.world[W.W_DECK_OFFSET]) + float(self.world[W.W_CREST])
 
     def __getstate__(self) -> dict:
         return {**self.__dict__, "_functions": None}  # a module does not pickle; found again on first use
@@ -492,7 +505,12 @@ class DeckMotion:
     @property
     def is_single_wave_float(self) -> bool:
         """One component on the point float: the paper's deck, whose every peak is at the crest height."""
-        return int(self.world[W.W_COMPONENTS]) == 1 and self.deck.kind == W.DECK_POINT_FLOAT
+        return int(self.world[W.W_COMPONENTS]) == 1 and self.kind == W.DECK_POINT_FLOAT
+
+    @property
+    def kind(self) -> int:
+        """The deck model's kind (``world.DECK_POINT_FLOAT`` or ``world.DECK_LINEAR_RESPONSE``), as packed."""
+        return int(self.world[W.W_DECK_KIND])
 
     def highest(self, duration: float, step: float = 0.05) -> float:
         """Highest pad-centre height over [0, duration] s, sampled every ``step`` s and refined around the
@@ -515,7 +533,7 @@ class DeckMotion:
         px, py = w[W.W_VESSEL_X0] + w[W.W_VESSEL_VX] * t, w[W.W_VESSEL_Y0] + w[W.W_VESSEL_VY] * t
         theta = comps[:, W.C_KX] * px + comps[:, W.C_KY] * py - comps[:, W.C_OMEGA] * t + comps[:, W.C_PHASE]
         a = comps[:, W.C_AMPLITUDE]
-        if self.deck.kind == W.DECK_POINT_FLOAT:
+        if self.kind == W.DECK_POINT_FLOAT:
             return w[W.W_DECK_OFFSET] + np.cos(theta) @ a
         # Re(G a e^{i theta}) = a (G_re cos - G_im sin), for heave, roll and pitch at once.
         re, im = comps[:, W.C_HEAVE_RE:W.C_PITCH_IM + 1:2], comps[:, W.C_HEAVE_IM:W.C_PITCH_IM + 2:2]

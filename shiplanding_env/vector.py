@@ -50,12 +50,13 @@ from shiplanding_env.disturbances import (
 )
 from shiplanding_env.dynamics import STATE_SIZE, WRENCH_SIZE
 from shiplanding_env.env import ShipLandingEnv, contact_landing, real_array
-from shiplanding_env.landing import CONTACT_FIELDS, LANDING_FIELDS, landing_report
+from shiplanding_env.landing import CONTACT_FIELDS, LANDING_FIELDS, deck_landing
 from shiplanding_env.reward import landing_reward, terminal_reward
 from shiplanding_env.samplers import UniformScenarioSampler
 from shiplanding_env.scenario import Scenario
+from shiplanding_env.sea import DeckMotion
 from shiplanding_env.sensors import episode_key, sensor_rng
-from shiplanding_env.world import AIRFRAME_SLOTS, W_SENSOR_KEY, WIND_SLOTS, world_size
+from shiplanding_env.world import AIRFRAME_SLOTS, W_PAD_RADIUS, W_SENSOR_KEY, WIND_SLOTS, world_size
 
 PARALLEL_THRESHOLD = 64
 """From this many envs on, the step runs on all numba threads."""
@@ -68,6 +69,10 @@ _QUEUE_BLOCK = 64  # scenarios a compiled uniform sampler prepares per sub-env a
 _TOUCHDOWN, _WATER, _NON_FINITE = (len(sim.LIMIT_REASONS) + k for k in (1, 2, 3))
 _REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)]
                     + ["touchdown", "water", sim.NON_FINITE_REASON], dtype=object)
+# The reason code of each contact code of the step (NON_FINITE -2 ... CONTACT_WATER 2, indexed by code + 2); -1: none
+# (no contact, or an action the env refused before the step), so the limit code decides.
+_CONTACT_REASON = np.array([_NON_FINITE, -1, -1, _TOUCHDOWN, _WATER])
+assert (sim.NON_FINITE, sim.INVALID_ACTION, sim.CONTACT_NONE, sim.CONTACT_DECK, sim.CONTACT_WATER) == (-2, -1, 0, 1, 2)
 
 
 def _checked_seed(seed, expected: str) -> int:
@@ -349,8 +354,8 @@ class ShipLandingVectorEnv(VectorEnv):
         weights = self.config.reward_weights
         ended = np.flatnonzero(terminated)
         contacts = self._contacts[ended]
-        codes = np.select([contacts == sim.NON_FINITE, contacts == sim.CONTACT_DECK, contacts == sim.CONTACT_WATER],
-                          [_NON_FINITE, _TOUCHDOWN, _WATER], self._limit_codes[ended])
+        codes = _CONTACT_REASON[contacts + 2]  # a table, not np.select: this runs on every step that ends an episode
+        codes = np.where(codes < 0, self._limit_codes[ended], codes)
         reasons = np.full(n, None, dtype=object)
         reasons[ended] = _REASONS[codes]
         rewards[ended] += self._end_terms[codes]  # a touchdown's term is its landing's, added below
@@ -370,8 +375,12 @@ class ShipLandingVectorEnv(VectorEnv):
                 kernel(touchdowns.astype(np.int64), self._worlds, self.times, self.states, self._applied,
                        self._wrenches, self.config.contact_parameters, judge.deck_dt, results)
             for k, i in enumerate(touchdowns):
-                landing = landing_report(self.states[i], self.times[i], self.scenario(int(i)),
-                                         self.config.quadrotor, self.config.thresholds)
+                # The episode's deck from its running world when its Scenario was never built (a uniform sampler's):
+                # the same numbers (the deck functions read only the world), without building one per touchdown.
+                scenario = self._scenarios[i]
+                deck = DeckMotion.of_world(self._worlds[i].copy()) if scenario is None else scenario.deck
+                landing = deck_landing(self.states[i], self.times[i], deck, float(self._worlds[i, W_PAD_RADIUS]),
+                                       self.config.quadrotor, self.config.thresholds)
                 if judge is not None:
                     landing = contact_landing(landing, results[k])
                 for key, value in landing.to_dict().items():

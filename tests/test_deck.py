@@ -601,6 +601,30 @@ def test_landing_figures_on_a_tilted_deck(code3_sea):
     assert landing_report(tilted, t_c, scenario, params, looser).success
 
 
+@pytest.mark.parametrize("sampler", ["paper", "sea-state", "sea-state-wave-slope", "weather"])
+def test_a_landing_reported_from_the_world_alone_is_the_scenarios(sampler):
+    """The native vector env reports a touchdown from the running world (``DeckMotion.of_world``) when the episode's
+    Scenario was never built: the same Landing, field for field, as the Scenario's deck gives."""
+    from shiplanding_env.landing import deck_landing
+    from shiplanding_env.samplers import SeaStateSampler, make_sampler
+
+    sampler = SeaStateSampler(deck="wave_slope") if sampler == "sea-state-wave-slope" else make_sampler(sampler)
+    rng = np.random.default_rng(5)
+    params = QuadrotorParams()
+    for _ in range(4):
+        scenario = sampler.sample(rng)
+        t = float(rng.uniform(1.0, 20.0))
+        pad = np.array(scenario.deck.pad_position(t))
+        state = np.zeros(STATE_SIZE)
+        state[:3] = (*(pad + rng.uniform(-0.3, 0.3, 2)), scenario.deck.height(t) + params.gear_height)
+        state[3:9] = rng.uniform(-0.5, 0.5, 3).tolist() + rng.uniform(-0.1, 0.1, 3).tolist()
+        expected = landing_report(state, t, scenario, params, ROLLING_DECK_THRESHOLDS)
+        world = DeckMotion.of_world(scenario.world_array(params.gear_height))
+        assert deck_landing(state, t, world, scenario.vessel.pad_radius, params, ROLLING_DECK_THRESHOLDS) == expected
+    with pytest.raises(ValueError, match="world alone"):
+        assert world.wave is None  # raises before
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Round trip and bad input.
 # ---------------------------------------------------------------------------------------------------------
