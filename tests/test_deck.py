@@ -601,7 +601,7 @@ def test_landing_figures_on_a_tilted_deck(code3_sea):
     assert landing_report(tilted, t_c, scenario, params, looser).success
 
 
-@pytest.mark.parametrize("sampler", ["paper", "sea-state", "sea-state-wave-slope", "weather"])
+@pytest.mark.parametrize("sampler", ["paper", "sea-states", "sea-state-wave-slope", "tier-severe"])
 def test_a_landing_reported_from_the_world_alone_is_the_scenarios(sampler):
     """The native vector env reports a touchdown from the running world (``DeckMotion.of_world``) when the episode's
     Scenario was never built: the same Landing, field for field, as the Scenario's deck gives."""
