@@ -811,8 +811,7 @@ class WeatherSampler(SeaStateSampler):
         # Weather.hs: 4 sqrt(m0), the seas' m0 = Hs^2 / 16 added; Weather.tp: with a swell, that of the sea whose
         # peak frequency has the higher summed density (the wind sea's on a tie), so the densities at both peaks.
         if swell is None:
-            return labels, [(4.0 * math.sqrt(sum([row[0][0] ** 2 / 16.0])), row[0][1], (m,), tuple(row))
-                            for row in seas]
+            return labels, [(4.0 * math.sqrt(row[0][0] ** 2 / 16.0), row[0][1], (m,), tuple(row)) for row in seas]
         peaks = [sum(density_rows(np.array([[TWO_PI / row[p][1]] for row in seas]), [row[s][:2] for row in seas],
                                    "jonswap", [row[s][4] for row in seas])[:, 0] for s in range(2))
                  for p in range(2)]

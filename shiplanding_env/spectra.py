@@ -430,6 +430,9 @@ def components_from_uniform_rows(seas, kind: str, gamma, spreading: float | None
     """
     n, m = u_frequency.shape
     bands = [band] * n if _is_pair(band) else list(band)
+    if len(bands) != n or (not isinstance(gamma, numbers.Real) and len(gamma) != n):
+        raise ValueError(f"band and gamma must be one for all {n} rows or one per row, got {len(bands)} bands and "
+                         f"gamma {gamma!r}")
     wp = np.array([[TWO_PI / tp] for _, tp, _ in seas])  # SeaSpectrum.peak_frequency
     d_omega = np.array([[(hi - lo) * w[0] / m] for w, (lo, hi) in zip(wp, bands)])
     omega = np.array([[lo] for lo, _ in bands]) * wp + (np.arange(m) + u_frequency) * d_omega

@@ -234,6 +234,12 @@ def test_many_seas_with_a_gamma_and_band_each_are_each_sea_drawn_alone():
                                                   bands[i])
         for batched, single in zip(rows, alone):
             np.testing.assert_array_equal(batched[i], single)
+    with pytest.raises(ValueError, match="one per row, got 2 bands"):
+        components_from_uniform_rows([(1.0, 7.0, 0.0)] * 3, "jonswap", 3.3, 10.0, u_frequency[:3], u_direction[:3],
+                                     phase[:3], bands[:2])
+    with pytest.raises(ValueError, match="one per row"):
+        components_from_uniform_rows([(1.0, 7.0, 0.0)] * 3, "jonswap", [3.3, 2.0], 10.0, u_frequency[:3],
+                                     u_direction[:3], phase[:3])
     assert not np.array_equal(rows[2][0], components_from_uniform_rows(
         [(spectra[0].hs, spectra[0].tp, 0.0)], "jonswap", 3.3, 10.0, u_frequency[:1], u_direction[:1], phase[:1])[2][0])
 
