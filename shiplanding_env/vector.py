@@ -69,10 +69,12 @@ _QUEUE_BLOCK = 64  # scenarios a compiled uniform sampler prepares per sub-env a
 _TOUCHDOWN, _WATER, _NON_FINITE = (len(sim.LIMIT_REASONS) + k for k in (1, 2, 3))
 _REASONS = np.array([None] + [sim.LIMIT_REASONS[k] for k in sorted(sim.LIMIT_REASONS)]
                     + ["touchdown", "water", sim.NON_FINITE_REASON], dtype=object)
-# The reason code of each contact code of the step (NON_FINITE -2 ... CONTACT_WATER 2, indexed by code + 2); -1: none
-# (no contact, or an action the env refused before the step), so the limit code decides.
-_CONTACT_REASON = np.array([_NON_FINITE, -1, -1, _TOUCHDOWN, _WATER])
-assert (sim.NON_FINITE, sim.INVALID_ACTION, sim.CONTACT_NONE, sim.CONTACT_DECK, sim.CONTACT_WATER) == (-2, -1, 0, 1, 2)
+# The reason code of each contact code of the step, indexed by the code + _CONTACT_OFFSET; -1: none (no contact, or
+# an action the env refused before the step), so the limit code decides.
+_CONTACT_OFFSET = -min(sim.NON_FINITE, sim.INVALID_ACTION, sim.CONTACT_NONE)
+_CONTACT_REASON = np.full(max(sim.CONTACT_DECK, sim.CONTACT_WATER) + _CONTACT_OFFSET + 1, -1)
+_CONTACT_REASON[[sim.NON_FINITE + _CONTACT_OFFSET, sim.CONTACT_DECK + _CONTACT_OFFSET,
+                 sim.CONTACT_WATER + _CONTACT_OFFSET]] = _NON_FINITE, _TOUCHDOWN, _WATER
 
 
 def _checked_seed(seed, expected: str) -> int:
@@ -354,7 +356,7 @@ class ShipLandingVectorEnv(VectorEnv):
         weights = self.config.reward_weights
         ended = np.flatnonzero(terminated)
         contacts = self._contacts[ended]
-        codes = _CONTACT_REASON[contacts + 2]  # a table, not np.select: this runs on every step that ends an episode
+        codes = _CONTACT_REASON[contacts + _CONTACT_OFFSET]  # a table, not np.select: it runs at every ending step
         codes = np.where(codes < 0, self._limit_codes[ended], codes)
         reasons = np.full(n, None, dtype=object)
         reasons[ended] = _REASONS[codes]

@@ -205,7 +205,6 @@ def _direction(name: str, value) -> float:
     return float(wrap_angle(_real(name, value, "a finite angle in rad")))
 
 
-
 def synthesis_band(tp: float, max_wavenumber: float | None) -> tuple[float, float]:
     """:meth:`Weather.band` of a sea of peak period ``tp`` s: the default band (0.5-4 omega_p), its top lowered to
     ``sqrt(g k_max) / omega_p`` when ``max_wavenumber`` (rad/m, already checked) is given. ValueError if that
