@@ -22,6 +22,7 @@ from shiplanding_env.spectra import (
     components_from_uniform_rows,
     cos2s_normalisation,
     cos2s_spreading,
+    density_rows,
     dnv_gamma,
     jonswap,
     pierson_moskowitz,
@@ -217,6 +218,23 @@ def test_many_seas_at_once_are_each_sea_drawn_alone(kind, spreading):
     np.testing.assert_array_equal(one.kx, spectra[0].components_from_uniforms(*u)[0])
 
 
+
+def test_a_gamma_per_row_is_the_formula_with_that_gamma_bit_for_bit():
+    """JONSWAP with one gamma per row is ``(1 - 0.287 ln gamma) S_PM gamma^r`` of that row's gamma as a float, to the
+    last bit (the expression every sea was drawn with before the rows took a gamma each), on the machine's own
+    numpy: what keeps every sea-state and weather sea the same."""
+    rng = np.random.default_rng(8)
+    n, m = 40, 33
+    seas = [(rng.uniform(0.3, 5.0), rng.uniform(2.0, 16.0)) for _ in range(n)]
+    gammas = rng.uniform(1.0, 7.0, n).tolist()
+    omega = np.array([[2 * math.pi / tp] for _, tp in seas]) * rng.uniform(0.3, 5.0, (n, m))
+    rows = density_rows(omega, seas, "jonswap", gammas)
+    pm = density_rows(omega, seas, "pierson-moskowitz", 1.0)
+    for i, ((hs, tp), gamma) in enumerate(zip(seas, gammas)):
+        wp = 2 * math.pi / tp
+        r = np.exp(-0.5 * ((omega[i] - wp) / (np.where(omega[i] <= wp, 0.07, 0.09) * wp)) ** 2)
+        np.testing.assert_array_equal(rows[i], (1.0 - 0.287 * math.log(gamma)) * pm[i] * gamma**r)
+        np.testing.assert_array_equal(rows[i], jonswap(omega[i], hs, tp, gamma))
 
 def test_many_seas_with_a_gamma_and_band_each_are_each_sea_drawn_alone():
     """A weather's seas differ in gamma and band row by row: with one of each per row, a row is still the sea its
