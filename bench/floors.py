@@ -29,26 +29,16 @@ import statistics
 import time
 
 import gymnasium as gym
+import numpy as np
 
 import shiplanding_env
 from bench import every_id
+from bench.env_step import time_steps
 from shiplanding.evaluate.flags import bounded_int
 
 SENSOR_WORLDS = ("ShipLanding-Sensors-Attitude-v0", "ShipLanding-SeaState-Sensors-Attitude-v0")
 SEA_STATE_WORLD = "ShipLanding-SeaState-Attitude-v0"
 TIER_WORLDS = tuple(env_id for env_id in shiplanding_env.TIER_IDS if env_id.endswith("-Attitude-v1"))
-
-
-def _step_rate(env, actions, steps: int) -> float:
-    """``step()`` calls per second over ``steps`` steps of ``actions`` in turn, the resets between episodes apart."""
-    elapsed = 0.0
-    for k in range(steps):
-        start = time.perf_counter()
-        _, _, terminated, truncated, _ = env.step(actions[k % len(actions)])
-        elapsed += time.perf_counter() - start
-        if terminated or truncated:
-            env.reset()
-    return steps / elapsed
 
 
 def single_step_ratio(env_id: str, baseline: str, rounds: int, steps: int) -> float:
@@ -59,13 +49,13 @@ def single_step_ratio(env_id: str, baseline: str, rounds: int, steps: int) -> fl
         env = gym.make(name)
         env.reset(seed=0)
         env.action_space.seed(0)
-        envs.append((env, [env.action_space.sample() for _ in range(256)]))
+        envs.append((env, np.stack([env.action_space.sample() for _ in range(256)])))
     for env, actions in envs:
-        _step_rate(env, actions, 500)  # load the kernels
+        time_steps(env, actions, 500)  # load the kernels
     ratios = []
     for r in range(rounds):
         order = envs if r % 2 == 0 else envs[::-1]
-        rates = [_step_rate(env, actions, steps) for env, actions in order]
+        rates = [time_steps(env, actions, steps)[0] for env, actions in order]
         ratios.append(rates[0] / rates[1] if r % 2 == 0 else rates[1] / rates[0])
     for env, _ in envs:
         env.close()
